@@ -1,0 +1,55 @@
+# Two commands do everything on a fresh machine:
+#   make run    create .venv, install poar_lite, run the main job
+#   make test   create .venv, install poar_lite with its test tools, run the whole test suite
+# Re-running a target reinstalls nothing unless pyproject.toml or constraints.txt changed.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+PIP    := $(BIN)/python -m pip install --disable-pip-version-check -q -c constraints.txt
+export MUJOCO_GL ?= egl
+
+.PHONY: run test unit notebooks book lab demos bench-envs clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+
+$(VENV)/.installed: $(BIN)/python pyproject.toml constraints.txt
+	$(PIP) -e .
+	@touch $@
+
+$(VENV)/.installed-test: $(VENV)/.installed
+	$(PIP) -e ".[test]"
+	@touch $@
+
+run: $(VENV)/.installed  ## the main job: a tour of the environments
+	$(BIN)/python -m poar_lite tour --out runs/tour
+
+test: $(VENV)/.installed-test  ## unit tests, every notebook under nbval, the book
+	$(BIN)/python -m pytest tests notebooks --nbval --nbval-current-env \
+	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
+	$(MAKE) --no-print-directory book
+
+unit: $(VENV)/.installed-test
+	$(BIN)/python -m pytest tests -n 2 -q
+
+notebooks: $(VENV)/.installed-test
+	$(BIN)/python -m pytest notebooks --nbval --nbval-current-env \
+	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
+
+book: $(VENV)/.installed-test  ## the website, from the stored notebook outputs (no execution), warnings as errors
+	rm -rf book/_build
+	$(BIN)/jupyter-book build book --warningiserror --nitpick --keep-going
+	@echo "open book/_build/html/index.html"
+
+lab: $(VENV)/.installed-test
+	$(BIN)/jupyter lab notebooks
+
+demos: $(VENV)/.installed  ## regenerate data/demos (deterministic)
+	$(BIN)/python -m poar_lite demos
+
+bench-envs: $(VENV)/.installed
+	$(BIN)/python -m poar_lite bench-envs
+
+clean:
+	rm -rf $(VENV) book/_build runs

@@ -1,0 +1,18 @@
+title: poar_lite
+author: the poar_lite authors
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [_build, "**/.ipynb_checkpoints"]
+
+execute:
+  execute_notebooks: "off"   # the notebooks are committed executed; nbval checks they still agree
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+
+sphinx:
+  config:
+    html_show_copyright: false
+    nb_merge_streams: true
+    suppress_warnings: ["mystnb.unknown_mime_type"]

@@ -1,0 +1,66 @@
+"""Scripted experts and a plain episode runner.
+
+Each environment module defines ``expert_action(ground_truth) -> int``: a hand-written policy
+that reads the ground truth (which the learning agents never see when they learn from pixels).
+The experts give the target return for policy regret and the demonstrations for the
+domain-resemblance prior.
+"""
+from __future__ import annotations
+
+import importlib
+from typing import Callable
+
+import gymnasium as gym
+import numpy as np
+
+from . import ENV_IDS
+
+_MODULES = {
+    "poar_lite/MobileRobot-v0": "poar_lite.envs.mobile_robot",
+    "poar_lite/OmniRobotCircle-v0": "poar_lite.envs.omni_robot",
+    "poar_lite/ArmButton-v0": "poar_lite.envs.arm_button",
+}
+
+
+def get_expert(env_id: str) -> Callable[[np.ndarray], int]:
+    """The scripted expert of ``env_id``: a function from the ground-truth vector to an action."""
+    if env_id not in _MODULES:
+        raise ValueError(f"env_id={env_id!r} has no scripted expert; choose one of {list(ENV_IDS)}")
+    return importlib.import_module(_MODULES[env_id]).expert_action
+
+
+def run_episodes(env: gym.Env, policy: str | Callable, n_episodes: int, seed: int, record: bool = False):
+    """Run ``n_episodes`` full episodes and return their returns, shape ``(n_episodes,)``.
+
+    ``policy`` is ``"expert"``, ``"random"`` or a function ``(ground_truth, rng) -> action``.
+    Episode ``i`` is reset with ``seed + i`` so that any policy meets the same starts.
+    With ``record=True`` also return a dict of per-step arrays (``ground_truth`` before each
+    action, ``actions``, ``rewards``, ``episode_starts``).
+    """
+    rng = np.random.default_rng(seed)
+    if policy == "expert":
+        expert = get_expert(env.spec.id)
+        choose = lambda gt, _rng: expert(gt)  # noqa: E731
+    elif policy == "random":
+        choose = lambda gt, _rng: int(_rng.integers(env.action_space.n))  # noqa: E731
+    elif callable(policy):
+        choose = policy
+    else:
+        raise ValueError(f"policy={policy!r}: use 'expert', 'random' or a function (ground_truth, rng) -> action")
+    returns, steps = np.zeros(n_episodes), {"ground_truth": [], "actions": [], "rewards": [], "episode_starts": []}
+    for episode in range(n_episodes):
+        _, info = env.reset(seed=seed + episode)
+        done, first = False, True
+        while not done:
+            ground_truth = info["ground_truth"]
+            action = choose(ground_truth, rng)
+            _, reward, terminated, truncated, info = env.step(action)
+            returns[episode] += reward
+            done = terminated or truncated
+            if record:
+                for key, value in zip(steps, (ground_truth, action, reward, first)):
+                    steps[key].append(value)
+            first = False
+    if not record:
+        return returns
+    return returns, {key: np.asarray(value) for key, value in steps.items()}

@@ -1,0 +1,69 @@
+"""Command line: ``python -m poar_lite <command>``.
+
+* ``tour``: run every environment's scripted expert and a random policy, print their returns and
+  save a picture of each environment (pixels, human view, an expert trajectory) in ``runs/tour/``;
+* ``demos``: (re)generate the expert demonstrations in ``data/demos/`` (deterministic);
+* ``bench-envs``: the environment speed benchmark.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _tour(args) -> None:
+    from .tour import environment_tour
+
+    environment_tour(Path(args.out), n_episodes=args.episodes, seed=args.seed)
+
+
+def _demos(args) -> None:
+    from .demos import demo_path, generate_demos, save_demos
+    from .envs import ENV_IDS
+
+    for env_id in args.env or ENV_IDS:
+        demos = generate_demos(env_id, n_episodes=args.episodes, seed=args.seed)
+        path = save_demos(demos, demo_path(env_id, args.out))
+        returns = demos.episode_returns
+        print(f"{env_id}: {len(returns)} episodes, {len(demos.actions)} steps, "
+              f"expert return {returns.mean():.1f} +- {returns.std():.1f} -> {path}")
+
+
+def _bench_envs(args) -> None:
+    from .bench_envs import benchmark, print_table
+
+    print_table(benchmark(steps=args.steps, num_envs=args.num_envs, image_size=args.image_size))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m poar_lite", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    tour = commands.add_parser("tour", help="run the experts and a random policy, save pictures")
+    tour.add_argument("--out", default="runs/tour", help="folder for the pictures and returns")
+    tour.add_argument("--episodes", type=int, default=10, help="episodes per policy and env")
+    tour.add_argument("--seed", type=int, default=0)
+    tour.set_defaults(func=_tour)
+
+    demos = commands.add_parser("demos", help="regenerate the expert demonstrations")
+    demos.add_argument("--out", default="data/demos", help="folder for the .npz files")
+    demos.add_argument("--env", action="append", help="env id (repeatable); default: all")
+    demos.add_argument("--episodes", type=int, default=20)
+    demos.add_argument("--seed", type=int, default=0)
+    demos.set_defaults(func=_demos)
+
+    bench = commands.add_parser("bench-envs", help="steps/s of every environment")
+    bench.add_argument("--steps", type=int, default=20_000)
+    bench.add_argument("--num-envs", type=int, default=8)
+    bench.add_argument("--image-size", type=int, default=64)
+    bench.set_defaults(func=_bench_envs)
+
+    args = parser.parse_args(argv)
+    args.func(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
