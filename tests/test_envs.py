@@ -161,3 +161,17 @@ def test_invalid_action_is_refused(env_id):
 def test_unknown_expert():
     with pytest.raises(ValueError, match="env_id"):
         get_expert("CartPole-v1")
+
+
+@pytest.mark.parametrize(
+    "kwargs,field",
+    [
+        ({"move_step": -0.03}, "move_step"),
+        ({"move_step": 0.2}, "move_step"),
+        ({"button_pos": (2.0, 0.0)}, "button_pos"),
+        ({"random_button": 1}, "random_button"),
+    ],
+)
+def test_bad_arm_arguments_name_the_field(kwargs, field):
+    with pytest.raises((ValueError, TypeError), match=field):
+        gym.make("poar_lite/ArmButton-v0", **kwargs)
