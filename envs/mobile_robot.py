@@ -7,7 +7,7 @@ World (after the original MobileRobot task used by the POAR paper):
 * start: uniform within 4/3 of the centre, ``[2/3, 10/3]^2`` (``random_start=False``: the centre);
 * target: uniform in ``[0.4, 3.6]^2`` (``random_target=False``: ``target_pos``, default ``(3.0, 3.0)``).
 
-Reward per step: ``+1`` while the robot's centre is within ``reach_radius`` (0.4) of the target,
+Reward per step: ``+1`` while the robot's centre is within ``reach_radius`` (0.4, rim included) of the target,
 otherwise ``-1`` if the move ran into a wall (the robot stays put), otherwise ``0``. Episodes last
 250 steps and end by truncation only, so the best return is a little under 250 (the steps
 spent driving to the target).
@@ -16,6 +16,8 @@ Observation: pixels (robot red disc, target yellow square, dark floor, grey wall
 ``[robot_x, robot_y, target_x, target_y]``. ``info["ground_truth"]`` is that state in both modes.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from gymnasium import spaces
@@ -85,7 +87,10 @@ class MobileRobotEnv(RobotEnv):
         if not self.action_space.contains(action):
             raise ValueError(f"action={action!r} is not in the action space {self.action_space}")
         bumped = self.arena.move(MOVES[int(action)] * self.move_step)
-        reached = bool(np.linalg.norm(self.arena.position - self.target) < self.reach_radius)
+        # "within" includes the rim; the tolerance stops float rounding of the 0.2 moves from
+        # deciding whether a step that lands exactly on the rim counts
+        x, y = self.arena.body.position
+        reached = math.hypot(x - self.target[0], y - self.target[1]) <= self.reach_radius + 1e-9
         reward = 1.0 if reached else (-1.0 if bumped else 0.0)
         return self._observation(), reward, False, False, self._info(reached=reached, bumped=bumped)
 

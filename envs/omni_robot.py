@@ -27,6 +27,7 @@ always at the origin; it is kept so that both 2D robots share one layout).
 """
 from __future__ import annotations
 
+import math
 from collections import deque
 
 import numpy as np
@@ -96,16 +97,16 @@ class OmniRobotCircleEnv(RobotEnv):
     def step(self, action):
         if not self.action_space.contains(action):
             raise ValueError(f"action={action!r} is not in the action space {self.action_space}")
-        before = self.arena.position
-        self._past.append(before)
+        self._past.append(tuple(self.arena.body.position))
         bumped = self.arena.move(MOVES[int(action)] * self.move_step)
-        reward = self.circling_reward(self.arena.position, self._past[0], bumped)
+        reward = self.circling_reward(self.arena.body.position, self._past[0], bumped)
         return self._observation(), reward, False, False, self._info(bumped=bumped)
 
     def circling_reward(self, z: np.ndarray, z_past: np.ndarray, bumped: bool) -> float:
         """The circling reward of the module docstring for position ``z`` and ``z_{t-k}``."""
-        lam, off_circle = self.lambda_c, (np.linalg.norm(z) - self.radius) ** 2
-        travelled = float(np.linalg.norm(z - z_past))
+        # math.hypot: this runs every step, and np.linalg.norm costs microseconds on tiny arrays
+        lam, off_circle = self.lambda_c, (math.hypot(z[0], z[1]) - self.radius) ** 2
+        travelled = math.hypot(z[0] - z_past[0], z[1] - z_past[1])
         if self.reward_form == "code":
             reward = lam * (1.0 - off_circle) * travelled
         else:
