@@ -218,6 +218,20 @@ class ArmButtonEnv(RobotEnv):
         info = self._info(pressed=pressed, bumped=bumped)
         return self._observation(), float(reward), False, False, info
 
+    def _world_state(self) -> dict:
+        # MuJoCo's "integration state": time, qpos, qvel, controls, mocap bodies, solver warm start
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        physics = np.empty(mujoco.mj_stateSize(self.model, spec))
+        mujoco.mj_getState(self.model, self.data, physics, spec)
+        return {"physics": physics.tolist(), "cell": self._cell.tolist(), "q_goal": self._q_goal.tolist()}
+
+    def _set_world_state(self, state: dict) -> None:
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"], dtype=np.float64), spec)
+        self._cell = np.asarray(state["cell"], dtype=int)
+        self._q_goal = np.asarray(state["q_goal"], dtype=np.float64)
+        self._update_positions()
+
     # -- what RobotEnv asks for ------------------------------------------------------------------
     def _ground_truth(self) -> np.ndarray:
         tip, button = self.data.site_xpos[self._tip], self.data.mocap_pos[self._button_mocap]

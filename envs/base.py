@@ -65,6 +65,22 @@ class RobotEnv(gym.Env):
     def _info(self, **extra) -> dict:
         return {"ground_truth": self._ground_truth(), **extra}
 
+    # -- exact save/restore, for resumable training ---------------------------------------------
+    def get_state(self) -> dict:
+        """The environment's full state as plain Python values (lists, floats, ints), so a training
+        checkpoint can hold it without pickles. ``set_state`` puts it back; the next steps then match."""
+        return {"rng": self.np_random.bit_generator.state, **self._world_state()}
+
+    def set_state(self, state: dict) -> None:
+        self.np_random.bit_generator.state = state["rng"]
+        self._set_world_state(state)
+
+    def _world_state(self) -> dict:
+        raise NotImplementedError
+
+    def _set_world_state(self, state: dict) -> None:
+        raise NotImplementedError
+
     def render(self):
         if self.render_mode == "rgb_array":
             return self._draw(self.human_size)

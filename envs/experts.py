@@ -64,3 +64,13 @@ def run_episodes(env: gym.Env, policy: str | Callable, n_episodes: int, seed: in
     if not record:
         return returns
     return returns, {key: np.asarray(value) for key, value in steps.items()}
+
+
+def expert_return(env_id: str, env_kwargs: dict | None = None, n_episodes: int = 10, seed: int = 0) -> float:
+    """Mean return of the scripted expert on ``env_id`` with ``env_kwargs``: the target return of policy regret."""
+    kwargs = {**(env_kwargs or {}), "obs_mode": "state"}  # the expert reads the ground truth; pixels not needed
+    env = gym.make(env_id, **kwargs)
+    try:
+        return float(run_episodes(env, "expert", n_episodes, seed).mean())
+    finally:
+        env.close()

@@ -94,6 +94,13 @@ class MobileRobotEnv(RobotEnv):
         reward = 1.0 if reached else (-1.0 if bumped else 0.0)
         return self._observation(), reward, False, False, self._info(reached=reached, bumped=bumped)
 
+    def _world_state(self) -> dict:
+        return {"robot": list(self.arena.body.position), "target": self.target.tolist()}
+
+    def _set_world_state(self, state: dict) -> None:
+        self.arena.place(state["robot"])
+        self.target = np.array(state["target"], dtype=np.float64)
+
     # -- world description ---------------------------------------------------------------------
     def _ground_truth(self) -> np.ndarray:
         x, y = self.arena.body.position

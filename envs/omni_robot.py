@@ -113,6 +113,14 @@ class OmniRobotCircleEnv(RobotEnv):
             reward = lam * (1.0 - lam * off_circle) * travelled**2
         return float(reward - lam * lam * bumped)
 
+    def _world_state(self) -> dict:
+        return {"robot": list(self.arena.body.position), "past": [list(z) for z in self._past]}
+
+    def _set_world_state(self, state: dict) -> None:
+        self.arena.place(state["robot"])
+        self._past.clear()
+        self._past.extend(tuple(z) for z in state["past"])
+
     # -- world description ---------------------------------------------------------------------
     def _ground_truth(self) -> np.ndarray:
         x, y = self.arena.body.position

@@ -3,7 +3,9 @@
 * ``tour``: run every environment's scripted expert and a random policy, print their returns and
   save a picture of each environment (pixels, human view, an expert trajectory) in ``runs/tour/``;
 * ``demos``: (re)generate the expert demonstrations in ``data/demos/`` (deterministic);
-* ``bench-envs``: the environment speed benchmark.
+* ``bench-envs``: the environment speed benchmark;
+* ``train``: train one method on one env into a run folder (metrics.csv, learning_curve.png, checkpoint.pt,
+  summary.json); the same command resumes a run that was cut off.
 """
 from __future__ import annotations
 
@@ -36,6 +38,19 @@ def _bench_envs(args) -> None:
     print_table(benchmark(steps=args.steps, num_envs=args.num_envs, image_size=args.image_size))
 
 
+def _train(args) -> None:
+    import json
+
+    from .experiment import run_folder, train
+
+    overrides = json.loads(args.config) if args.config else {}
+    if args.env_kwargs:
+        overrides["env_kwargs"] = json.loads(args.env_kwargs)
+    run_dir = args.run_dir or run_folder(args.runs, args.env, args.method, args.seed)
+    train(args.env, args.method, args.steps, seed=args.seed, run_dir=run_dir, progress_bar=not args.no_progress,
+          **overrides)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m poar_lite", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -59,6 +74,20 @@ def main(argv=None) -> int:
     bench.add_argument("--num-envs", type=int, default=8)
     bench.add_argument("--image-size", type=int, default=64)
     bench.set_defaults(func=_bench_envs)
+
+    from .methods import METHODS
+
+    train = commands.add_parser("train", help="train one method on one env into a run folder")
+    train.add_argument("--env", default="poar_lite/MobileRobot-v0", help="Gymnasium id")
+    train.add_argument("--method", default="poar-split", choices=list(METHODS))
+    train.add_argument("--steps", type=int, default=100_000, help="environment steps, all envs together")
+    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--runs", default="runs", help="root of run folders (runs/<env>/<method>/seed<k>)")
+    train.add_argument("--run-dir", help="exact run folder (overrides --runs)")
+    train.add_argument("--config", help='JSON of config fields, e.g. \'{"alpha": 0, "n_epochs": 10}\'')
+    train.add_argument("--env-kwargs", help='JSON of env arguments, e.g. \'{"random_target": false}\'')
+    train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.set_defaults(func=_train)
 
     args = parser.parse_args(argv)
     args.func(args)

@@ -175,3 +175,23 @@ def test_unknown_expert():
 def test_bad_arm_arguments_name_the_field(kwargs, field):
     with pytest.raises((ValueError, TypeError), match=field):
         gym.make("poar_lite/ArmButton-v0", **kwargs)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_get_state_set_state_continues_identically(env_id):
+    """Training checkpoints rely on this to resume exactly."""
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=3)
+    for action in [0, 2, 1, 3, 0]:
+        env.step(action)
+    state = env.get_state()
+    actions = np.random.default_rng(0).integers(env.action_space.n, size=20)
+    first = [env.step(int(a)) for a in actions]
+    other = gym.make(env_id).unwrapped
+    other.reset(seed=99)  # somewhere else entirely
+    other.set_state(state)
+    second = [other.step(int(a)) for a in actions]
+    for (obs_a, r_a, *_), (obs_b, r_b, *_) in zip(first, second):
+        np.testing.assert_array_equal(obs_a, obs_b)
+        assert r_a == r_b
+    np.testing.assert_array_equal(env.reset()[0], other.reset()[0])  # the RNG was restored too

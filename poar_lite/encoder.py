@@ -1,0 +1,158 @@
+"""The encoder phi: an observation o_t becomes a low-dimensional state s_t = phi(o_t).
+
+Two encoders, chosen by the observation space:
+
+* ``PixelEncoder``: uint8 pictures ``(B, H, W, 3)`` -> ``(B, state_dim)``, a small CNN (the Atari "Nature" stack:
+  32 filters 8x8 stride 4, 64 filters 4x4 stride 2, 64 filters 3x3 stride 1), then one linear layer;
+* ``MLPEncoder``: vectors ``(B, obs_dim)`` -> ``(B, state_dim)``.
+
+The state has no activation on purpose: the priors (and later PPO) need an unbounded, unsquashed coordinate system.
+This file also holds the two helpers every prior shares: ``scale_pixels`` and ``masked_mean``.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+
+
+def scale_pixels(obs: torch.Tensor) -> torch.Tensor:
+    """Pixel values in [0, 255] (uint8 or float) -> float32 in [-1, 1], same shape.
+
+    Float input is read as raw pixel values too, so ``obs`` and ``obs.float()`` encode identically.
+    """
+    return obs.to(torch.float32) / 127.5 - 1.0
+
+
+def masked_mean(values: torch.Tensor, mask: torch.Tensor | None) -> torch.Tensor:
+    """Mean of ``values`` (B,) over the rows where ``mask`` (B,) is true / non-zero; a scalar.
+
+    All rows masked gives 0 (not NaN), and a masked row never leaks into the result or its gradient,
+    even when it holds inf or NaN (a placeholder frame across a reset, say).
+    """
+    if mask is None:
+        return values.mean()
+    mask = torch.as_tensor(mask, device=values.device)
+    if mask.shape != values.shape:
+        raise ValueError(f"mask must have shape {tuple(values.shape)} (one entry per transition), got {tuple(mask.shape)}")
+    weights = mask.to(values.dtype)
+    # where() rather than values * weights: 0 * NaN is NaN, and masked rows may be garbage
+    kept = torch.where(weights > 0, values, torch.zeros_like(values))
+    return (kept * weights).sum() / weights.sum().clamp_min(1.0)
+
+
+def make_mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
+    """Linear -> ReLU -> ... -> Linear; no activation on the output. ``(B, in_dim) -> (B, out_dim)``."""
+    layers: list[nn.Module] = []
+    width = in_dim
+    for h in hidden:
+        layers += [nn.Linear(width, h), nn.ReLU()]
+        width = h
+    layers.append(nn.Linear(width, out_dim))
+    return nn.Sequential(*layers)
+
+
+def orthogonal_init(module: nn.Module, gain: float) -> nn.Module:
+    """Orthogonal weights with ``gain``, zero biases, on every conv / linear layer inside ``module``; returns it.
+
+    Why: PyTorch's default init shrinks the signal at every layer, so an untrained encoder gives states that barely
+    move (measured on MobileRobot frames: std 0.006 across frames, 0.003 per robot step). Every prior then sits on a
+    plateau for ~1000 steps until the encoder has grown them. Orthogonal weights with gain sqrt(2) before ReLUs keep
+    the scale (std 0.25, 0.1 per step), as CleanRL does for its Nature CNN.
+    """
+    for layer in module.modules():
+        if isinstance(layer, (nn.Conv2d, nn.ConvTranspose2d, nn.Linear)):
+            nn.init.orthogonal_(layer.weight, gain)
+            nn.init.zeros_(layer.bias)
+    return module
+
+
+RELU_GAIN = 2 ** 0.5
+
+
+def _check_state_dim(state_dim) -> int:
+    if isinstance(state_dim, bool) or not isinstance(state_dim, (int, np.integer)) or state_dim < 1:
+        raise ValueError(f"state_dim must be a positive integer, got {state_dim!r}")
+    return int(state_dim)
+
+
+class PixelEncoder(nn.Module):
+    """phi for pictures: ``(B, H, W, 3)`` uint8 (or float in [0, 255]) -> ``(B, state_dim)``.
+
+    Sized for 64x64 (the conv stack ends at 64 x 4 x 4 = 1024 features there); any image of at least
+    36x36 works, as the flattened size is measured with a dummy forward pass.
+    """
+
+    def __init__(self, obs_shape: Sequence[int] = (64, 64, 3), state_dim: int = 32):
+        super().__init__()
+        obs_shape = tuple(int(n) for n in obs_shape)
+        if len(obs_shape) != 3 or obs_shape[2] != 3:
+            raise ValueError(f"obs_shape must be (height, width, 3), channels last, got {obs_shape}")
+        self.obs_shape = obs_shape
+        self.state_dim = _check_state_dim(state_dim)
+        self.convs = nn.Sequential(
+            nn.Conv2d(3, 32, kernel_size=8, stride=4), nn.ReLU(),
+            nn.Conv2d(32, 64, kernel_size=4, stride=2), nn.ReLU(),
+            nn.Conv2d(64, 64, kernel_size=3, stride=1), nn.ReLU(),
+        )
+        height, width, _ = obs_shape
+        try:
+            with torch.no_grad():
+                feature_map = self.convs(torch.zeros(1, 3, height, width))
+        except RuntimeError as err:  # a kernel larger than what is left of the image
+            raise ValueError(
+                f"obs_shape {obs_shape} is too small for the conv stack (8/4, 4/2, 3/1); use at least 36x36"
+            ) from err
+        #: (channels, height, width) after the convs, which the decoder mirrors
+        self.feature_shape = tuple(feature_map.shape[1:])
+        self.linear = nn.Linear(int(np.prod(self.feature_shape)), self.state_dim)
+        orthogonal_init(self.convs, RELU_GAIN)
+        orthogonal_init(self.linear, 1.0)  # no ReLU after the state
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(B, H, W, 3)`` -> ``(B, state_dim)``."""
+        if tuple(obs.shape[1:]) != self.obs_shape:
+            raise ValueError(f"obs must have shape (B, {', '.join(map(str, self.obs_shape))}), got {tuple(obs.shape)}")
+        x = scale_pixels(obs).permute(0, 3, 1, 2)  # torch convs want channels first
+        return self.linear(self.convs(x).flatten(1))
+
+
+class MLPEncoder(nn.Module):
+    """phi for vector observations: ``(B, obs_dim)`` float -> ``(B, state_dim)``."""
+
+    def __init__(self, obs_dim: int, state_dim: int, hidden: Sequence[int] = (64, 64)):
+        super().__init__()
+        if isinstance(obs_dim, bool) or not isinstance(obs_dim, (int, np.integer)) or obs_dim < 1:
+            raise ValueError(f"obs_dim must be a positive integer, got {obs_dim!r}")
+        self.obs_dim = int(obs_dim)
+        self.state_dim = _check_state_dim(state_dim)
+        self.net = make_mlp(self.obs_dim, hidden, self.state_dim)
+        orthogonal_init(self.net, RELU_GAIN)
+        orthogonal_init(self.net[-1], 1.0)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """``(B, obs_dim)`` -> ``(B, state_dim)``."""
+        if obs.ndim != 2 or obs.shape[1] != self.obs_dim:
+            raise ValueError(f"obs must have shape (B, {self.obs_dim}), got {tuple(obs.shape)}")
+        return self.net(obs.to(torch.float32))
+
+
+def is_pixel_space(space: gym.Space) -> bool:
+    """True for the spaces ``PixelEncoder`` reads: a uint8 Box of shape (H, W, 3)."""
+    return (isinstance(space, gym.spaces.Box) and space.dtype == np.uint8
+            and len(space.shape) == 3 and space.shape[2] == 3)
+
+
+def make_encoder(observation_space: gym.Space, state_dim: int, hidden: Sequence[int] = (64, 64)) -> nn.Module:
+    """The encoder for a Gymnasium observation space: uint8 (H, W, 3) Box -> ``PixelEncoder``, 1-D Box -> ``MLPEncoder``."""
+    if is_pixel_space(observation_space):
+        return PixelEncoder(observation_space.shape, state_dim)
+    if isinstance(observation_space, gym.spaces.Box) and len(observation_space.shape) == 1:
+        return MLPEncoder(observation_space.shape[0], state_dim, hidden)
+    raise ValueError(
+        f"observation_space {observation_space} is not supported: use a uint8 Box of shape (H, W, 3) for pixels "
+        "or a 1-D Box for vectors"
+    )

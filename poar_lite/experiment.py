@@ -1,0 +1,88 @@
+"""One training run in a run folder: the ``python -m poar_lite train`` command.
+
+A run folder holds ``config.json`` (method, env, every config field), ``metrics.csv`` (one row per PPO update),
+``checkpoint.pt`` (everything needed to resume, no pickles), ``learning_curve.png`` and ``summary.json`` (final
+evaluation, expert return, policy regret). Running the same command again on a finished run does nothing; on a
+run that was cut off it resumes from the checkpoint.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .envs.experts import expert_return
+from .methods import METHODS, make_model
+from .metrics import policy_regret
+
+
+def run_folder(root: str | Path, env_id: str, method: str, seed: int) -> Path:
+    return Path(root) / env_id.split("/")[-1] / method / f"seed{seed}"
+
+
+def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Path | None = None,
+          progress_bar: bool = True, eval_episodes: int = 10, **overrides) -> dict:
+    """Train (or resume, or skip if finished) one run; returns its summary."""
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is unknown; choose one of {list(METHODS)}")
+    run_dir = Path(run_dir) if run_dir is not None else run_folder("runs", env_id, method, seed)
+    summary_path, checkpoint = run_dir / "summary.json", run_dir / "checkpoint.pt"
+    if summary_path.is_file():
+        summary = json.loads(summary_path.read_text())
+        if summary.get("steps") == steps:
+            print(f"{run_dir}: already finished ({steps} steps); delete it to train again")
+            return summary
+    cls = METHODS[method][0]
+    if checkpoint.is_file():
+        model = cls.load(checkpoint, run_dir=run_dir)
+        print(f"{run_dir}: resuming at step {model.global_step}")
+    else:
+        model = make_model(method, env_id, run_dir=run_dir, seed=seed, **overrides)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / "config.json").write_text(json.dumps(
+            {"env_id": env_id, "method": method, "steps": steps, "algorithm": model.algorithm,
+             "config": _jsonable(model.config.__dict__)}, indent=2))
+    start = time.perf_counter()
+    model.learn(steps, progress_bar=progress_bar)
+    returns = model.evaluate(eval_episodes)
+    target = expert_return(env_id, {k: v for k, v in model.config.env_kwargs.items() if k != "obs_mode"})
+    history_steps = [row["global_step"] for row in model.history]
+    curve = [row["charts/episodic_return"] for row in model.history]
+    summary = {"env_id": env_id, "method": method, "seed": seed, "steps": steps,
+               "eval_return_mean": float(returns.mean()), "eval_return_std": float(returns.std()),
+               "expert_return": target, "policy_regret": _regret(history_steps, curve, target),
+               "wall_time_s": time.perf_counter() - start}
+    _save_curve(model.history, run_dir / "learning_curve.png", f"{method} seed {seed}", target)
+    summary_path.write_text(json.dumps(summary, indent=2))
+    print(f"{run_dir}: eval return {summary['eval_return_mean']:.1f} +- {summary['eval_return_std']:.1f} "
+          f"(expert {target:.1f})")
+    return summary
+
+
+def _regret(steps, returns, target) -> float:
+    steps, returns = np.asarray(steps, float), np.asarray(returns, float)
+    keep = ~np.isnan(returns)
+    if keep.sum() < 2:
+        return float("nan")
+    return float(policy_regret(steps[keep], returns[keep], target))
+
+
+def _jsonable(config: dict) -> dict:
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in config.items()}
+
+
+def _save_curve(history, path: Path, label: str, target: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .plots import plot_learning_curve
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    plot_learning_curve(ax, history, label, target)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

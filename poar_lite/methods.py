@@ -1,0 +1,50 @@
+"""The methods compared in the paper, by name: ``make_model("poar-split", "poar_lite/MobileRobot-v0", seed=0)``.
+
+=====================  ==========================================================================
+name                   what it is
+=====================  ==========================================================================
+``ppo-pixels``         PPO end to end from pixels (the CNN learns from the RL loss only)
+``ppo-gt``             PPO on the ground-truth coordinates (``obs_mode="state"``): the upper reference
+``decoupled-split``    SRL pretrained on random frames, frozen, then PPO; split layout
+``decoupled-combined`` the same with every prior on the whole state
+``poar-split``         POAR: PPO and the priors trained together online; split layout
+``poar-combined``      POAR with every prior on the whole state
+=====================  ==========================================================================
+"""
+from __future__ import annotations
+
+from .decoupled import Decoupled, DecoupledConfig
+from .poar import DEFAULT_LAYOUT, POAR, POARConfig
+from .ppo import PPO, PPOConfig
+
+#: the same priors and weights as the split default, every one on all 230 dims of s
+COMBINED_LAYOUT = " ".join(item.rsplit(":", 1)[0] for item in DEFAULT_LAYOUT.split())
+COMBINED_STATE_DIM = 230
+
+#: name -> (class, config class, config overrides, env kwargs)
+METHODS = {
+    "ppo-pixels": (PPO, PPOConfig, {}, {}),
+    "ppo-gt": (PPO, PPOConfig, {"state_dim": 64}, {"obs_mode": "state"}),
+    "decoupled-split": (Decoupled, DecoupledConfig, {"mode": "split"}, {}),
+    "decoupled-combined": (Decoupled, DecoupledConfig,
+                           {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),
+    "poar-split": (POAR, POARConfig, {"mode": "split"}, {}),
+    "poar-combined": (POAR, POARConfig,
+                      {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),
+}
+
+
+def method_config(method: str, **overrides):
+    """The config of ``method`` with ``overrides`` (any config field; ``env_kwargs`` is merged, not replaced)."""
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is unknown; choose one of {list(METHODS)}")
+    _, config_class, defaults, env_kwargs = METHODS[method]
+    fields = {**defaults, **overrides}
+    fields["env_kwargs"] = {**env_kwargs, **overrides.get("env_kwargs", {})}
+    return config_class(**fields)
+
+
+def make_model(method: str, env_id: str, run_dir=None, **overrides):
+    """A ready-to-learn model of ``method`` on ``env_id``; ``overrides`` are config fields (e.g. ``seed=1``)."""
+    config = method_config(method, **overrides)
+    return METHODS[method][0](env_id, config, run_dir=run_dir)

@@ -1,0 +1,347 @@
+"""The SRL model: one encoder phi, a set of priors on its state, and the weighted sum L_SRL = sum_x w_x L_x.
+
+A *state layout* says which priors are used, their weights w_x, and which part of s each one sees:
+
+* ``split``: each prior gets its own slice of s, so priors with different loss sizes cannot crowd each other out
+  (the paper's motivation); reconstruction always decodes from *all* of s;
+* ``combined``: every prior sees all of s; the slice sizes are then irrelevant, only ``state_dim`` counts.
+
+The original command line spells a layout as ``name:weight:dim`` items, a dim of ``-1`` sharing the previous item's
+slice::
+
+    autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10
+    -> autoencoder s[0:200], reward s[0:200], inverse s[200:220], forward s[220:230]; state_dim 230
+
+Priors: ``autoencoder`` (alias ``reconstruction``), ``forward``, ``inverse``, ``reward`` and ``domain`` (alias
+``domain_resemblance``: MMD between its slice of the states and expert ground-truth coordinates, given as
+``domain_samples``; its dim must be the coordinates' dim).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+
+from .autoencoder import make_decoder, reconstruction_loss
+from .encoder import make_encoder
+from .forward import ForwardModel
+from .inverse import InverseModel
+from .mmd import DEFAULT_BANDWIDTHS, mmd2
+from .reward import RewardModel
+
+PRIOR_NAMES = ("autoencoder", "forward", "inverse", "reward", "domain")
+PRIOR_ALIASES = {"reconstruction": "autoencoder", "domain_resemblance": "domain"}
+LAYOUT_MODES = ("split", "combined")
+SHARE_PREVIOUS = -1
+
+
+@dataclass(frozen=True)
+class PriorSpec:
+    """One prior in a layout: its ``name``, loss weight w_x >= 0, and slice width ``dim`` (-1: the previous slice;
+    ``None``: only allowed in a combined layout, where widths do not matter)."""
+
+    name: str
+    weight: float = 1.0
+    dim: int | None = None
+
+    def __str__(self) -> str:
+        weight = f"{self.weight:g}" if isinstance(self.weight, (int, float)) else str(self.weight)
+        return f"{self.name}:{weight}" + ("" if self.dim is None else f":{self.dim}")
+
+
+def _parse_item(text: str, index: int) -> PriorSpec:
+    parts = text.split(":")
+    if len(parts) not in (2, 3):
+        raise ValueError(f"layout item {index} '{text}': expected name:weight:dim (or name:weight), e.g. 'forward:1:10'")
+    name, weight_text = parts[0], parts[1]
+    try:
+        weight = float(weight_text)
+    except ValueError:
+        raise ValueError(f"layout item {index} '{text}': weight must be a number, got '{weight_text}'") from None
+    dim = None
+    if len(parts) == 3:
+        try:
+            dim = int(parts[2])
+        except ValueError:
+            raise ValueError(
+                f"layout item {index} '{text}': dim must be an integer (or -1 to share the previous slice), "
+                f"got '{parts[2]}'") from None
+    return PriorSpec(name.strip(), weight, dim)
+
+
+class StateLayout:
+    """Which priors act on which slice of the state; validated on construction.
+
+    ``priors``: ``PriorSpec`` items (or a string in the ``name:weight:dim`` form, see ``parse``); ``mode``: "split" or
+    "combined"; ``state_dim``: the state size. In split mode it must equal the sum of the dims (left out, it is that
+    sum); in combined mode it is required unless every item has a dim, in which case it defaults to their sum.
+    After construction: ``state_dim``, ``names``, ``weights`` {name: w}, ``slices`` {name: slice}.
+    """
+
+    def __init__(self, priors: Sequence[PriorSpec] | str, mode: str = "split", state_dim: int | None = None):
+        if isinstance(priors, str):
+            priors = [_parse_item(item, i) for i, item in enumerate(priors.split(), start=1)]
+        if mode not in LAYOUT_MODES:
+            raise ValueError(f"layout mode must be one of {LAYOUT_MODES}, got {mode!r}")
+        priors = tuple(priors)
+        if not priors:
+            raise ValueError("layout has no priors: give at least one item such as 'autoencoder:1:16'")
+        self.mode = mode
+        # errors quote each item as it was given, before aliases are resolved
+        labels = [f"layout item {i} '{spec}'" for i, spec in enumerate(priors, start=1)]
+        checked = []
+        for label, spec in zip(labels, priors):
+            spec = self._check_item(spec, label)
+            if any(spec.name == seen.name for seen in checked):
+                raise ValueError(f"{label}: prior '{spec.name}' appears twice; give each prior once")
+            checked.append(spec)
+        self.priors = tuple(checked)
+
+        # slices in declaration order; -1 reuses the previous item's
+        dims, slices, start, previous = [], {}, 0, None
+        for label, spec in zip(labels, self.priors):
+            if spec.dim == SHARE_PREVIOUS:
+                if previous is None:
+                    raise ValueError(f"{label}: dim -1 shares the previous item's slice, "
+                                     "but there is no previous item")
+                slices[spec.name] = previous
+            elif spec.dim is not None:
+                previous = slice(start, start + spec.dim)
+                slices[spec.name] = previous
+                start += spec.dim
+                dims.append(spec.dim)
+            elif mode == "split":
+                raise ValueError(f"{label}: a split layout needs a dim for every prior "
+                                 "(name:weight:dim)")
+        declared = sum(dims)
+
+        if state_dim is not None and (isinstance(state_dim, bool) or not isinstance(state_dim, (int, np.integer))
+                                      or state_dim < 1):
+            raise ValueError(f"state_dim must be a positive integer, got {state_dim!r}")
+        if mode == "split":
+            if state_dim is not None and state_dim != declared:
+                raise ValueError(f"state_dim is {state_dim} but the split layout's dims sum to {declared} "
+                                 f"({' '.join(map(str, self.priors))}); make them agree or leave state_dim out")
+            self.state_dim = declared
+            self.slices = slices
+        else:
+            if state_dim is None:
+                if any(spec.dim is None for spec in self.priors) or declared == 0:
+                    raise ValueError("a combined layout needs state_dim (or a dim on every item, summed)")
+                state_dim = declared
+            self.state_dim = int(state_dim)
+            everything = slice(0, self.state_dim)
+            self.slices = {spec.name: everything for spec in self.priors}
+        self.names = tuple(spec.name for spec in self.priors)
+        self.weights = {spec.name: spec.weight for spec in self.priors}
+
+    @staticmethod
+    def _check_item(spec: PriorSpec, label: str) -> PriorSpec:
+        if not isinstance(spec, PriorSpec):
+            raise ValueError(f"{label} must be a PriorSpec(name, weight, dim)")
+        name = PRIOR_ALIASES.get(str(spec.name).lower(), str(spec.name).lower())
+        if name not in PRIOR_NAMES:
+            raise ValueError(f"{label}: unknown prior '{spec.name}'; known priors: {', '.join(PRIOR_NAMES)}")
+        weight = spec.weight
+        if isinstance(weight, bool) or not isinstance(weight, (int, float, np.number)) or not math.isfinite(weight):
+            raise ValueError(f"{label}: weight must be a finite number >= 0, got {weight!r}")
+        if weight < 0:
+            raise ValueError(f"{label}: weight must be >= 0, got {weight:g}")
+        dim = spec.dim
+        if dim is not None:
+            if isinstance(dim, bool) or not isinstance(dim, (int, np.integer)):
+                raise ValueError(f"{label}: dim must be an integer (or -1 to share the previous slice), got {dim!r}")
+            if dim == 0 or dim < SHARE_PREVIOUS:
+                raise ValueError(f"{label}: dim must be a positive integer or -1, got {dim}")
+            dim = int(dim)
+        return PriorSpec(name, float(weight), dim)
+
+    @classmethod
+    def parse(cls, text: str, mode: str = "split", state_dim: int | None = None) -> "StateLayout":
+        """``"autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10"`` -> a ``StateLayout``."""
+        if not isinstance(text, str):
+            raise ValueError(f"layout text must be a string of name:weight:dim items, got {text!r}")
+        return cls(text, mode, state_dim)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.weights
+
+    def __repr__(self) -> str:
+        spans = ", ".join(f"{n}[{s.start}:{s.stop}] x{self.weights[n]:g}" for n, s in self.slices.items())
+        return f"StateLayout({self.mode}, state_dim={self.state_dim}: {spans})"
+
+
+class SRLModel(nn.Module):
+    """The encoder phi and the priors of a layout, with ``loss`` -> (L_SRL, {name: L_x}).
+
+    ``layout``: a ``StateLayout``, a ``name:weight:dim`` string or a list of ``PriorSpec`` (then ``mode`` and
+    ``state_dim`` build the layout). ``inverse_loss`` / ``reward_loss``: see ``inverse.py`` / ``reward.py``.
+    ``head_hidden``: hidden widths per prior head, e.g. ``{"forward": (64,)}``, overriding the heads' defaults
+    (forward and inverse linear, reward one layer of 64). ``mlp_hidden``: the MLP encoder / decoder for vectors.
+    """
+
+    def __init__(self, observation_space: gym.Space, action_space: gym.Space,
+                 layout: StateLayout | str | Sequence[PriorSpec], state_dim: int | None = None,
+                 mode: str | None = None, inverse_loss: str | None = None, reward_loss: str = "sign",
+                 head_hidden: dict | None = None, mlp_hidden: Sequence[int] = (64, 64),
+                 mmd_bandwidths: Sequence[float] = DEFAULT_BANDWIDTHS):
+        super().__init__()
+        if isinstance(layout, StateLayout):
+            if mode not in (None, layout.mode) or state_dim not in (None, layout.state_dim):
+                raise ValueError(f"mode={mode!r}, state_dim={state_dim!r} disagree with the given layout {layout}; "
+                                 "leave them out when passing a StateLayout")
+        else:
+            layout = StateLayout(layout, mode or "split", state_dim)
+        self.layout, self.state_dim = layout, layout.state_dim
+        self.observation_space, self.action_space = observation_space, action_space
+        self.mmd_bandwidths = tuple(mmd_bandwidths)
+        self.encoder = make_encoder(observation_space, self.state_dim, mlp_hidden)
+        self.decoder = make_decoder(observation_space, self.state_dim, mlp_hidden) if "autoencoder" in layout else None
+        width = {name: s.stop - s.start for name, s in layout.slices.items()}
+        head_hidden = dict(head_hidden or {})
+        unknown = set(head_hidden) - {"forward", "inverse", "reward"}
+        if unknown:
+            raise ValueError(f"head_hidden has keys {sorted(unknown)}; accepted: 'forward', 'inverse', 'reward'")
+        hidden = {name: {"hidden": tuple(head_hidden[name])} if name in head_hidden else {} for name in width}
+        # the prior heads, None where the layout leaves a prior out
+        self.forward_model = (ForwardModel(width["forward"], action_space, **hidden["forward"])
+                              if "forward" in layout else None)
+        self.inverse_model = (InverseModel(width["inverse"], action_space, loss=inverse_loss, **hidden["inverse"])
+                              if "inverse" in layout else None)
+        self.reward_model = (RewardModel(width["reward"], loss=reward_loss, **hidden["reward"])
+                             if "reward" in layout else None)
+
+    # -- inputs ---------------------------------------------------------------------------------------------------
+    @property
+    def device(self) -> torch.device:
+        return next(self.parameters()).device
+
+    def _obs(self, obs) -> torch.Tensor:
+        obs = torch.as_tensor(obs, device=self.device)
+        return obs if obs.dtype == torch.uint8 else obs.to(torch.float32)
+
+    def _actions(self, actions) -> torch.Tensor:
+        kind = torch.long if isinstance(self.action_space, gym.spaces.Discrete) else torch.float32
+        return torch.as_tensor(actions, device=self.device).to(kind)
+
+    def _floats(self, values) -> torch.Tensor | None:
+        return None if values is None else torch.as_tensor(values, device=self.device).to(torch.float32)
+
+    # -- states ---------------------------------------------------------------------------------------------------
+    def encode(self, obs) -> torch.Tensor:
+        """phi: ``(B, *obs_shape)`` -> ``(B, state_dim)``, with gradients."""
+        return self.encoder(self._obs(obs))
+
+    @torch.no_grad()
+    def predict_states(self, obs, batch_size: int = 512) -> np.ndarray:
+        """phi without gradients, in chunks: ``(N, *obs_shape)`` array -> ``(N, state_dim)`` float32 numpy."""
+        chunks = [self.encode(obs[i:i + batch_size]).cpu() for i in range(0, len(obs), batch_size)]
+        return torch.cat(chunks).numpy()
+
+    # -- losses ---------------------------------------------------------------------------------------------------
+    def loss(self, obs, actions, rewards, next_obs, mask=None, domain_samples=None):
+        """L_SRL on a batch of B transitions (o_t, a_t, r_t, o_t+1).
+
+        ``obs``, ``next_obs`` ``(B, *obs_shape)``; ``actions`` ``(B,)`` (Discrete) or ``(B, A)``; ``rewards`` ``(B,)``;
+        ``mask`` ``(B,)``, false for a transition that crosses an episode reset; ``domain_samples`` ``(K, dim)`` expert
+        coordinates for the domain prior. Returns ``(total, {name: loss})``. Both frames go through the encoder and
+        decoder in one batch; when the transitions are consecutive, ``loss_from_sequence`` halves that work.
+        """
+        obs, next_obs = self._obs(obs), self._obs(next_obs)
+        batch = len(obs)
+        frames = torch.cat([obs, next_obs])
+        states = self.encoder(frames)
+        losses = {}
+        if self.decoder is not None:
+            decoded = self.decoder(states)
+            # o_t is always a real frame; o_t+1 of a masked transition may be a placeholder, so it is masked too
+            losses["autoencoder"] = 0.5 * (reconstruction_loss(decoded[:batch], obs)
+                                           + reconstruction_loss(decoded[batch:], next_obs, mask))
+        losses.update(self._transition_losses(states[:batch], states[batch:], self._actions(actions),
+                                              self._floats(rewards), self._floats(mask), states[:batch],
+                                              domain_samples))
+        return self._weighted(losses)
+
+    def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None):
+        """L_SRL on consecutive frames, each encoded and decoded once: s_t and s_t+1 are slices of the same states.
+
+        One sequence: ``obs_seq`` ``(T+1, *obs_shape)``, ``actions`` ``(T,)``/``(T, A)``, ``rewards`` ``(T,)``,
+        ``mask`` ``(T,)`` (transition t goes from frame t to frame t+1; false where that crosses a reset, frame t+1
+        being the next episode's first). Or N sequences at once: ``(N, T+1, *obs_shape)``, ``(N, T)``, ... .
+        Reconstruction averages over all N (T+1) frames, each a real observation. Returns ``(total, {name: loss})``.
+        """
+        obs_seq = self._obs(obs_seq)
+        actions, rewards, mask = self._actions(actions), self._floats(rewards), self._floats(mask)
+        obs_shape = tuple(self.observation_space.shape)
+        if obs_seq.ndim == len(obs_shape) + 1:  # one sequence: make it a batch of one
+            obs_seq, actions = obs_seq[None], actions[None]
+            rewards = None if rewards is None else rewards[None]
+            mask = None if mask is None else mask[None]
+        if obs_seq.ndim != len(obs_shape) + 2 or tuple(obs_seq.shape[2:]) != obs_shape or obs_seq.shape[1] < 2:
+            raise ValueError(f"obs_seq must be (T+1, {', '.join(map(str, obs_shape))}) or (N, T+1, ...) with T >= 1, "
+                             f"got {tuple(obs_seq.shape)}")
+        n_seq, n_frames = obs_seq.shape[:2]
+        steps = n_frames - 1
+        for name, values in (("actions", actions), ("rewards", rewards), ("mask", mask)):
+            if values is not None and tuple(values.shape[:2]) != (n_seq, steps):
+                raise ValueError(f"{name} must have one entry per transition, (N, T) = ({n_seq}, {steps}) "
+                                 f"for obs_seq {tuple(obs_seq.shape)}, got {tuple(values.shape)}")
+        frames = obs_seq.reshape(n_seq * n_frames, *obs_shape)
+        states = self.encoder(frames).view(n_seq, n_frames, self.state_dim)
+        return self.loss_on_states(states, obs_seq, actions, rewards, mask, domain_samples)
+
+    def loss_on_states(self, states, obs_seq, actions, rewards, mask=None, domain_samples=None):
+        """``loss_from_sequence`` when the states are already computed (POAR shares them with PPO's heads).
+
+        ``states`` ``(N, T+1, state_dim)`` = phi(``obs_seq`` ``(N, T+1, *obs_shape)``), with gradients;
+        ``actions``, ``rewards``, ``mask`` ``(N, T)``. Returns ``(total, {name: loss})``.
+        """
+        obs_shape = tuple(self.observation_space.shape)
+        obs_seq = self._obs(obs_seq)
+        actions, rewards, mask = self._actions(actions), self._floats(rewards), self._floats(mask)
+        n_seq, n_frames = states.shape[:2]
+        steps = n_frames - 1
+        frames = obs_seq.reshape(n_seq * n_frames, *obs_shape)
+        flat_states = states.reshape(n_seq * n_frames, self.state_dim)
+        state_t = states[:, :-1].reshape(n_seq * steps, self.state_dim)
+        state_next = states[:, 1:].reshape(n_seq * steps, self.state_dim)
+        losses = {}
+        if self.decoder is not None:
+            losses["autoencoder"] = reconstruction_loss(self.decoder(flat_states), frames)
+        flat = (lambda v: None if v is None else v.reshape(n_seq * steps, *v.shape[2:]))
+        losses.update(self._transition_losses(state_t, state_next, flat(actions), flat(rewards), flat(mask),
+                                              flat_states, domain_samples))
+        return self._weighted(losses)
+
+    def _transition_losses(self, state, next_state, actions, rewards, mask, frame_states, domain_samples):
+        """The priors other than reconstruction, each on its slice: {name: scalar}."""
+        part = self.layout.slices
+        losses = {}
+        if self.forward_model is not None:
+            s = part["forward"]
+            losses["forward"] = self.forward_model.loss(state[:, s], actions, next_state[:, s], mask)
+        if self.inverse_model is not None:
+            s = part["inverse"]
+            losses["inverse"] = self.inverse_model.loss(state[:, s], next_state[:, s], actions, mask)
+        if self.reward_model is not None:
+            if rewards is None:
+                raise ValueError("rewards are needed by the layout's reward prior, got None")
+            s = part["reward"]
+            losses["reward"] = self.reward_model.loss(state[:, s], next_state[:, s], rewards, mask)
+        if "domain" in self.layout:
+            if domain_samples is None:
+                raise ValueError("domain_samples (K, dim) expert coordinates are needed by the layout's domain prior, "
+                                 "got None")
+            s = part["domain"]
+            losses["domain"] = mmd2(frame_states[:, s], self._floats(domain_samples), self.mmd_bandwidths)
+        return losses
+
+    def _weighted(self, losses: dict) -> tuple[torch.Tensor, dict]:
+        ordered = {name: losses[name] for name in self.layout.names}
+        total = sum(self.layout.weights[name] * value for name, value in ordered.items())
+        return total, ordered

@@ -1,0 +1,108 @@
+"""Offline SRL: random-policy collection with explicit episode ends, and training that learns something real."""
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+import poar_lite  # noqa: F401  (registers the environments)
+from poar_lite.metrics import ground_truth_correlation
+from poar_lite.srl import SRLModel
+from poar_lite.srl_training import Transitions, collect_random_transitions, sample_windows, train_srl
+
+
+class _Recorder(gym.Wrapper):
+    """Remembers every observation the env hands out, to check what the collector stored."""
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.log.append(("reset", obs))
+        return obs, info
+
+    def step(self, action):
+        out = self.env.step(action)
+        self.log.append(("step", out[0]))
+        return out
+
+
+def test_collect_marks_transitions_across_resets():
+    env = _Recorder(gym.make("CartPole-v1"))
+    env.log = []
+    data = collect_random_transitions(env, 300, seed=0)
+    assert isinstance(data, Transitions) and len(data) == 300
+    assert data.obs.shape == (301, 4) and data.actions.shape == (300,) and data.actions.dtype == np.int64
+    assert data.rewards.dtype == np.float32 and data.ground_truth.shape == (301, 4)
+    n_resets = sum(kind == "reset" for kind, _ in env.log) - 1
+    assert n_resets >= 5  # CartPole under a random policy falls every ~20 steps
+    assert (~data.valid).sum() == n_resets == len(data.final_obs)
+    np.testing.assert_array_equal(data.episode_starts[1:], ~data.valid)
+    assert data.episode_starts[0]
+    # frame t+1 is the step's observation, or after an episode end the next reset's; the last frame is kept aside
+    events = env.log[1:]  # after the first reset
+    expected = [events[i + 1][1] if i + 1 < len(events) and events[i + 1][0] == "reset" else obs
+                for i, (kind, obs) in enumerate(events) if kind == "step"]
+    np.testing.assert_array_equal(data.obs[1:], np.stack(expected))
+    for t in data.final_obs:
+        assert not data.valid[t]
+    env.close()
+
+
+def test_collect_is_deterministic_and_validates():
+    a = collect_random_transitions("CartPole-v1", 200, seed=3)
+    b = collect_random_transitions("CartPole-v1", 200, seed=3)
+    c = collect_random_transitions("CartPole-v1", 200, seed=4)
+    np.testing.assert_array_equal(a.obs, b.obs)
+    np.testing.assert_array_equal(a.actions, b.actions)
+    assert not np.array_equal(a.obs, c.obs)
+    with pytest.raises(ValueError, match="n_steps"):
+        collect_random_transitions("CartPole-v1", 0)
+    with pytest.raises(ValueError, match="env_kwargs"):
+        collect_random_transitions(gym.make("CartPole-v1"), 10, render_mode="rgb_array")
+
+
+def test_collect_mobile_robot_pixels():
+    data = collect_random_transitions("poar_lite/MobileRobot-v0", 120, seed=0, max_episode_steps=50)
+    assert data.obs.shape == (121, 64, 64, 3) and data.obs.dtype == np.uint8
+    assert data.ground_truth.shape == (121, 4)
+    assert set(np.unique(data.rewards)) <= {-1.0, 0.0, 1.0}
+    assert np.flatnonzero(~data.valid).tolist() == [49, 99]
+
+
+def test_sample_windows_errors():
+    rng = np.random.default_rng(0)
+    assert sample_windows(100, 64, 8, rng).shape == (8,)
+    with pytest.raises(ValueError, match="multiple of window"):
+        sample_windows(100, 60, 8, rng)
+    with pytest.raises(ValueError, match="window must be between"):
+        sample_windows(5, 64, 8, rng)
+
+
+def _cartpole_model(seed=0):
+    torch.manual_seed(seed)
+    env = gym.make("CartPole-v1")
+    return SRLModel(env.observation_space, env.action_space, "autoencoder:1:4 reward:1:-1 inverse:1:2 forward:1:2",
+                    reward_loss="mse")
+
+
+def test_train_srl_is_deterministic_and_masks_resets(monkeypatch):
+    data = collect_random_transitions("CartPole-v1", 400, seed=0)
+    first = train_srl(_cartpole_model(), data, steps=5, batch_size=32, window=8, seed=1, progress_bar=False)
+    again = train_srl(_cartpole_model(), data, steps=5, batch_size=32, window=8, seed=1, progress_bar=False)
+    assert set(first) == {"total", "autoencoder", "reward", "inverse", "forward"}
+    for name in first:
+        assert first[name].shape == (5,)
+        np.testing.assert_array_equal(first[name], again[name])
+
+    model, masks = _cartpole_model(), []
+    original = model.loss_from_sequence
+
+    def spy(obs_seq, actions, rewards, mask, domain_samples=None):
+        masks.append(np.asarray(mask))
+        # the mask must be the validity of exactly the transitions inside each window
+        for window_obs, window_mask in zip(np.asarray(obs_seq), np.asarray(mask)):
+            start = int(np.flatnonzero((data.obs == window_obs[0]).all(1))[0])
+            np.testing.assert_array_equal(window_mask, data.valid[start:start + len(window_mask)])
+        return original(obs_seq, actions, rewards, mask, domain_samples)
+
+    monkeypatch.setattr(model, "loss_from_sequence", spy)
+    train_srl(model, data, steps=20, batch_size=32, window=8, seed=2, progress_bar=False)
+    assert any((~m).any() for m in masks)  # some windows did cross a reset and were masked
