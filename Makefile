@@ -25,8 +25,9 @@ $(VENV)/.installed-test: $(VENV)/.installed
 run: $(VENV)/.installed  ## the main job: a tour of the environments
 	$(BIN)/python -m poar_lite tour --out runs/tour
 
+# one torch thread per pytest worker: two workers with two threads each on two cores run several times slower
 test: $(VENV)/.installed-test  ## unit tests, every notebook under nbval, the book
-	$(BIN)/python -m pytest tests notebooks --nbval --nbval-current-env \
+	OMP_NUM_THREADS=1 $(BIN)/python -m pytest tests notebooks --nbval --nbval-current-env \
 	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
 	$(MAKE) --no-print-directory book
 
@@ -34,7 +35,7 @@ unit: $(VENV)/.installed-test
 	$(BIN)/python -m pytest tests -n 2 -q
 
 notebooks: $(VENV)/.installed-test
-	$(BIN)/python -m pytest notebooks --nbval --nbval-current-env \
+	OMP_NUM_THREADS=1 $(BIN)/python -m pytest notebooks --nbval --nbval-current-env \
 	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
 
 book: $(VENV)/.installed-test  ## the website, from the stored notebook outputs (no execution), warnings as errors

@@ -52,6 +52,9 @@ class POARConfig(PPOConfig):
     srl_window: int = 8
     """PPO minibatches are made of windows of this many consecutive transitions, so that the SRL priors can use
     the same frames as sequences (s_t+1 is the next row): each frame is encoded once per step"""
+    reconstruct_every: int = 2
+    """decode every k-th frame of a minibatch for the reconstruction prior (the decoder is the costliest part of a
+    step; 1 decodes all)"""
     inverse_loss: str | None = None
     """inverse model loss: None (cross-entropy) or "original" (MSE on softmax, as the original code)"""
     reward_loss: str = "sign"
@@ -71,7 +74,7 @@ class POARConfig(PPOConfig):
             raise ValueError(f"POARConfig.srl_schedule={self.srl_schedule!r}; choose one of {SRL_SCHEDULES}")
         if not self.srl_learning_rate > 0:
             raise ValueError(f"POARConfig.srl_learning_rate must be > 0, got {self.srl_learning_rate!r}")
-        for name in ("srl_window", "domain_samples"):
+        for name in ("srl_window", "domain_samples", "reconstruct_every"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
                 raise ValueError(f"POARConfig.{name} must be a positive int, got {getattr(self, name)!r}")
         if self.srl_window >= self.n_steps:
@@ -169,7 +172,8 @@ class POAR(PPO):
             rows = torch.randint(len(self.domain_positions), (cfg.domain_samples,), generator=self.generator)
             domain = self.domain_positions[rows]
         srl_loss, losses = self.srl.loss_on_states(states, frames, pick(rollout["actions"]),
-                                                   pick(rollout["env_rewards"]), ~pick(rollout["done"]), domain)
+                                                   pick(rollout["env_rewards"]), ~pick(rollout["done"]), domain,
+                                                   reconstruct_every=cfg.reconstruct_every)
         self._check_finite(srl_loss, "SRL loss")
 
         self._step_optimizers(rl_loss, srl_loss)

@@ -295,12 +295,17 @@ class SRLModel(nn.Module):
         states = self.encoder(frames).view(n_seq, n_frames, self.state_dim)
         return self.loss_on_states(states, obs_seq, actions, rewards, mask, domain_samples)
 
-    def loss_on_states(self, states, obs_seq, actions, rewards, mask=None, domain_samples=None):
+    def loss_on_states(self, states, obs_seq, actions, rewards, mask=None, domain_samples=None,
+                       reconstruct_every: int = 1):
         """``loss_from_sequence`` when the states are already computed (POAR shares them with PPO's heads).
 
         ``states`` ``(N, T+1, state_dim)`` = phi(``obs_seq`` ``(N, T+1, *obs_shape)``), with gradients;
-        ``actions``, ``rewards``, ``mask`` ``(N, T)``. Returns ``(total, {name: loss})``.
+        ``actions``, ``rewards``, ``mask`` ``(N, T)``. ``reconstruct_every=k`` decodes only every k-th frame: the
+        decoder is the costliest part of a step, and neighbouring frames are nearly alike, so the mean over a subset
+        is an unbiased and barely noisier estimate of the same loss. Returns ``(total, {name: loss})``.
         """
+        if isinstance(reconstruct_every, bool) or not isinstance(reconstruct_every, int) or reconstruct_every < 1:
+            raise ValueError(f"reconstruct_every must be a positive int, got {reconstruct_every!r}")
         obs_shape = tuple(self.observation_space.shape)
         obs_seq = self._obs(obs_seq)
         actions, rewards, mask = self._actions(actions), self._floats(rewards), self._floats(mask)
@@ -312,7 +317,8 @@ class SRLModel(nn.Module):
         state_next = states[:, 1:].reshape(n_seq * steps, self.state_dim)
         losses = {}
         if self.decoder is not None:
-            losses["autoencoder"] = reconstruction_loss(self.decoder(flat_states), frames)
+            k = reconstruct_every
+            losses["autoencoder"] = reconstruction_loss(self.decoder(flat_states[::k]), frames[::k])
         flat = (lambda v: None if v is None else v.reshape(n_seq * steps, *v.shape[2:]))
         losses.update(self._transition_losses(state_t, state_next, flat(actions), flat(rewards), flat(mask),
                                               flat_states, domain_samples))
