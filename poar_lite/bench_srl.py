@@ -3,11 +3,12 @@
 One SRL step (forward, backward, Adam update) on 256 consecutive transitions of random 64x64 uint8 frames, timed for
 
 * reconstruction only, from a sequence (257 frames encoded and decoded once);
-* all priors (autoencoder, reward, inverse, forward), from the same sequence: the heads are small MLPs on the
+* all priors (autoencoder, reward, inverse, forward), from the same sequence: the heads are small networks on the
   states already computed, so this should cost little more (the target: at most 2x reconstruction only);
 * all priors from (o_t, o_t+1) pairs, for comparison: 512 frames through the encoder and decoder.
 
-Timing uses torch's default thread count; the figures depend on the machine, the ratio much less.
+Timing uses torch's default thread count; the cases take turns step by step, so a busy spell of the machine slows
+them alike: the figures depend on the machine and its load, the ratios much less.
 """
 from __future__ import annotations
 

@@ -185,3 +185,15 @@ def test_srl_model_input_errors():
         model.loss_from_sequence(frames, actions, rewards, domain_samples=np.zeros((4, 3)))
     with pytest.raises(ValueError, match="disagree"):
         SRLModel(PIXELS, DISCRETE, StateLayout.parse("autoencoder:1:4"), state_dim=9)
+
+
+def test_heads_are_linear_by_default_and_can_be_deepened():
+    model = SRLModel(PIXELS, DISCRETE, "autoencoder:1:8 inverse:1:3 forward:1:2 reward:0:-1")
+    count = lambda head: sum(isinstance(m, torch.nn.Linear) for m in head.modules())  # noqa: E731
+    assert count(model.forward_model) == 1 and count(model.inverse_model) == 1 and count(model.reward_model) == 2
+    deeper = SRLModel(PIXELS, DISCRETE, "autoencoder:1:8 inverse:1:3 forward:1:2",
+                      head_hidden={"forward": (32, 32), "inverse": (16,)})
+    assert count(deeper.forward_model) == 3 and count(deeper.inverse_model) == 2
+    with pytest.raises(ValueError, match="head_hidden has keys"):
+        SRLModel(PIXELS, DISCRETE, "autoencoder:1:8", head_hidden={"decoder": (8,)})
+    assert model.layout.weights["reward"] == 0.0  # a zero weight is allowed: the loss is still reported

@@ -106,3 +106,45 @@ def test_train_srl_is_deterministic_and_masks_resets(monkeypatch):
     monkeypatch.setattr(model, "loss_from_sequence", spy)
     train_srl(model, data, steps=20, batch_size=32, window=8, seed=2, progress_bar=False)
     assert any((~m).any() for m in masks)  # some windows did cross a reset and were masked
+
+
+# -- learning something real on MobileRobot -------------------------------------------------------------------------
+# 4000 random-policy frames in 50-step episodes (80 targets rather than 16 for 250-step ones: GTC on the target
+# coordinates needs the target to vary), at 36x36, the smallest size the encoder takes, to stay within budget
+# (2500 steps of 64 transitions: ~70 s of CPU time; 75-95 s of wall time on a 2-core machine that others shared).
+#
+# Measured (torch 2.13 CPU), mean of the first vs the last 250 steps:
+#   total 4.70 -> 0.49, autoencoder 0.063 -> 0.018, reward 0.366 -> 0.0035, inverse 1.396 -> 0.227,
+#   forward 0.0186 -> 0.0013; GTC untrained 0.201, trained 0.585 (per coordinate 0.46 0.75 0.50 0.63).
+# Model and batch seed 1 instead, 3000 steps: GTC 0.251 -> 0.611. With the actions shifted by one step (a broken
+# alignment of a_t with (o_t, o_t+1)) the inverse loss only goes 1.39 -> 1.07 and GTC ends at 0.276: both tests fail.
+TRAIN_LAYOUT = "autoencoder:1:6 reward:5:-1 inverse:2:4 forward:1:2"  # the paper's weights, a 12-dim state
+TRAIN_STEPS = 2500
+
+
+@pytest.fixture(scope="module")
+def trained():
+    data = collect_random_transitions("poar_lite/MobileRobot-v0", 4000, seed=0, image_size=36, max_episode_steps=50)
+    env = gym.make("poar_lite/MobileRobot-v0", image_size=36)
+    torch.manual_seed(0)
+    model = SRLModel(env.observation_space, env.action_space, TRAIN_LAYOUT)
+    untrained_gtc, _ = ground_truth_correlation(model.predict_states(data.obs), data.ground_truth)
+    history = train_srl(model, data, steps=TRAIN_STEPS, batch_size=64, window=4, lr=1e-3, seed=0, progress_bar=False)
+    trained_gtc, per_dim = ground_truth_correlation(model.predict_states(data.obs), data.ground_truth)
+    return history, untrained_gtc, trained_gtc, per_dim
+
+
+def test_every_prior_loss_goes_down(trained):
+    history = trained[0]
+    tenth = TRAIN_STEPS // 10
+    for name, losses in history.items():
+        first, last = losses[:tenth].mean(), losses[-tenth:].mean()
+        print(f"{name}: {first:.4f} -> {last:.4f}")
+        assert last < 0.6 * first, (name, first, last)  # every prior fell to <= 0.3x; a shifted inverse, 0.77x
+
+
+def test_trained_encoder_correlates_with_ground_truth(trained):
+    _, untrained_gtc, trained_gtc, per_dim = trained
+    print(f"GTC untrained {untrained_gtc:.3f}, trained {trained_gtc:.3f} {np.round(per_dim, 2)}")
+    assert trained_gtc > untrained_gtc + 0.2  # measured +0.38
+    assert trained_gtc > 0.45  # measured 0.585; untrained encoders give 0.15-0.25
