@@ -1,5 +1,5 @@
 # Two commands do everything on a fresh machine:
-#   make run    create .venv, install poar_lite, run the main job
+#   make run    create .venv, install poar_lite, run the main job (a short POAR training)
 #   make test   create .venv, install poar_lite with its test tools, run the whole test suite
 # Re-running a target reinstalls nothing unless pyproject.toml or constraints.txt changed.
 
@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 PIP    := $(BIN)/python -m pip install --disable-pip-version-check -q -c constraints.txt
 export MUJOCO_GL ?= egl
 
-.PHONY: run test unit notebooks book lab demos bench-envs clean
+.PHONY: run tour test unit notebooks book lab demos bench-envs bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -22,7 +22,11 @@ $(VENV)/.installed-test: $(VENV)/.installed
 	$(PIP) -e ".[test]"
 	@touch $@
 
-run: $(VENV)/.installed  ## the main job: a tour of the environments
+run: $(VENV)/.installed  ## the main job: a short POAR training on MobileRobot (fixed target), into runs/main
+	$(BIN)/python -m poar_lite train --env poar_lite/MobileRobot-v0 --method poar-split --steps 100000 --seed 0 \
+	    --env-kwargs '{"random_target": false}' --run-dir runs/main
+
+tour: $(VENV)/.installed  ## experts and random policies on every env, pictures in runs/tour
 	$(BIN)/python -m poar_lite tour --out runs/tour
 
 # one torch thread per pytest worker: two workers with two threads each on two cores run several times slower
@@ -51,6 +55,15 @@ demos: $(VENV)/.installed  ## regenerate data/demos (deterministic)
 
 bench-envs: $(VENV)/.installed
 	$(BIN)/python -m poar_lite bench-envs
+
+$(VENV)/.installed-bench: $(VENV)/.installed
+	$(PIP) -e ".[bench]"
+	@touch $@
+
+bench: $(VENV)/.installed-bench  ## every speed benchmark (the RL one against Stable-Baselines3)
+	$(BIN)/python -m poar_lite bench-envs
+	$(BIN)/python -m poar_lite.bench_srl
+	$(BIN)/python -m poar_lite.bench_rl
 
 clean:
 	rm -rf $(VENV) book/_build runs

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import gymnasium as gym
 import torch
 
-from .poar import DEFAULT_LAYOUT
+from .poar import DEFAULT_LAYOUT, make_srl_model
 from .ppo import PPO, ActorCritic, PPOConfig
-from .srl import SRLModel, StateLayout
+from .srl import StateLayout
 from .srl_training import collect_random_transitions, train_srl
 
 
@@ -70,9 +70,7 @@ class Decoupled(PPO):
 
     def _build(self):
         cfg = self.config
-        self.srl = SRLModel(self.envs.single_observation_space, self.envs.single_action_space,
-                            StateLayout.parse(cfg.layout, cfg.mode, cfg.state_dim),
-                            inverse_loss=cfg.inverse_loss, reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden)
+        self.srl = make_srl_model(self.envs, cfg)
         self.agent = ActorCritic(FrozenEncoder(self.srl.encoder), cfg.state_dim, self.envs.single_action_space.n,
                                  cfg.head_hidden)
         heads = list(self.agent.policy_head.parameters()) + list(self.agent.value_head.parameters())

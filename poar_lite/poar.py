@@ -87,15 +87,20 @@ class POARConfig(PPOConfig):
             raise ValueError("the layout has a 'domain' prior: POARConfig.demos must name a demonstration file")
 
 
+def make_srl_model(envs, cfg) -> SRLModel:
+    """The SRL model a POAR or decoupled config describes, for a vector env's spaces."""
+    return SRLModel(envs.single_observation_space, envs.single_action_space,
+                    StateLayout.parse(cfg.layout, cfg.mode, cfg.state_dim),
+                    inverse_loss=cfg.inverse_loss, reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden)
+
+
 class POAR(PPO):
     algorithm = "poar"
     config_class = POARConfig
 
     def _build(self):
         cfg = self.config
-        self.srl = SRLModel(self.envs.single_observation_space, self.envs.single_action_space,
-                            StateLayout.parse(cfg.layout, cfg.mode, cfg.state_dim),
-                            inverse_loss=cfg.inverse_loss, reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden)
+        self.srl = make_srl_model(self.envs, cfg)
         self.agent = ActorCritic(self.srl.encoder, cfg.state_dim, self.envs.single_action_space.n, cfg.head_hidden)
         self.shared = list(self.srl.encoder.parameters())
         shared_ids = {id(p) for p in self.shared}
