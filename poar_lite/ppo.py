@@ -198,9 +198,11 @@ class PPO(Trainer):
         obs[0] = self._next_obs
         for t in range(T):
             logits, value, _ = self.agent(obs[t])
-            action = torch.distributions.Categorical(logits=logits).sample()
+            # a ~ pi(.|s), drawn as torch.distributions.Categorical would, without building one per step (~0.2 ms)
+            log_pi = torch.log_softmax(logits, -1)
+            action = torch.multinomial(log_pi.exp(), 1, replacement=True).squeeze(1)
             actions[t], values[t] = action, value
-            logprobs[t] = torch.log_softmax(logits, -1).gather(1, action[:, None]).squeeze(1)
+            logprobs[t] = log_pi.gather(1, action[:, None]).squeeze(1)
             next_obs, reward, term, trunc, infos = envs.step(action.numpy())
             reward = torch.as_tensor(reward, dtype=torch.float32)
             ended = np.logical_or(term, trunc)

@@ -1,0 +1,162 @@
+"""The paper's experiments (section 4) as lists of runs: what ``python -m poar_lite grid`` trains.
+
+A run is keyed by what it *is*, not by the experiment that asked for it: ``<env>/<label>/seed<k>``. POAR-split with
+alpha = 0.001 on MobileRobot is the same run in Table 1 and in the alpha ablation, so it is trained once.
+
+Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
+
+* MobileRobot-fixed and OmniRobotCircle, 100k steps: the budget in which pixel PPO and POAR visibly learn the
+  fixed-target reaching task on a CPU (notebook 06), so the comparison says something; the circling task gets the
+  same budget to keep the grid within a couple of hours on 2 cores. The paper trained for millions of steps;
+  curves over 100k steps measure early sample efficiency, which is what policy regret rewards most anyway.
+* the alpha and weight ablations, 60k steps: the part of the 100k curves where the methods differ most; their
+  regret is set against pixel PPO's over the same first 60k steps.
+* MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
+  300k; pixel PPO and POAR over the same 300k.
+* ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
+
+``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
+grid (longest first) and by ``grid --list`` to say how long what is left will take.
+"""
+from __future__ import annotations
+
+import json
+import shlex
+from dataclasses import dataclass, field
+
+MOBILE, CIRCLE, ARM = "poar_lite/MobileRobot-v0", "poar_lite/OmniRobotCircle-v0", "poar_lite/ArmButton-v0"
+
+#: folder name -> (Gymnasium id, env kwargs)
+ENVS = {
+    "MobileRobot": (MOBILE, {}),
+    "MobileRobot-fixed": (MOBILE, {"random_target": False}),
+    "OmniRobotCircle": (CIRCLE, {}),
+    "ArmButton": (ARM, {}),
+}
+
+#: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64):
+#: ``python -m poar_lite grid --list`` turns these into time estimates
+SECONDS_PER_STEP = {"ppo-pixels": 1 / 700, "ppo-gt": 1 / 5000, "decoupled": 1 / 600, "poar": 1 / 260}
+ARM_RENDER_SECONDS_PER_STEP = 1 / 800
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One training run of the grid."""
+
+    env: str
+    """a key of ``ENVS``"""
+    method: str
+    """a key of ``poar_lite.methods.METHODS``"""
+    seed: int
+    steps: int
+    label: str = ""
+    """folder name of this variant (default: the method's name)"""
+    config: tuple = field(default=())
+    """config overrides as sorted (field, value) pairs (a tuple, so that a spec is hashable)"""
+    experiment: str = field(default="", compare=False)
+    """which experiment asked for it (not part of the run's identity)"""
+    eval_episodes: int = 10
+
+    @property
+    def env_id(self) -> str:
+        return ENVS[self.env][0]
+
+    @property
+    def overrides(self) -> dict:
+        config = dict(self.config)
+        config["env_kwargs"] = {**ENVS[self.env][1], **config.get("env_kwargs", {})}
+        return config
+
+    @property
+    def key(self) -> str:
+        return f"{self.env}/{self.label or self.method}/seed{self.seed}"
+
+    @property
+    def cost(self) -> float:
+        family = next(name for name in SECONDS_PER_STEP if self.method.startswith(name))
+        per_step = SECONDS_PER_STEP[family]
+        if self.env == "ArmButton" and self.method != "ppo-gt":
+            per_step += ARM_RENDER_SECONDS_PER_STEP
+        return self.steps * per_step
+
+    def command(self) -> str:
+        """The ``python -m poar_lite train`` command that trains this run alone."""
+        config = dict(self.config)
+        env_kwargs = self.overrides["env_kwargs"]
+        config.pop("env_kwargs", None)
+        args = ["python", "-m", "poar_lite", "train", "--env", self.env_id, "--method", self.method,
+                "--steps", str(self.steps), "--seed", str(self.seed), "--run-dir", f"runs/grid/{self.key}"]
+        if config:
+            args += ["--config", json.dumps(config, sort_keys=True)]
+        if env_kwargs:
+            args += ["--env-kwargs", json.dumps(env_kwargs, sort_keys=True)]
+        return shlex.join(args)
+
+
+def _spec(experiment, env, method, seed, steps, label="", **config) -> RunSpec:
+    return RunSpec(env, method, seed, steps, label, tuple(sorted(config.items())), experiment)
+
+
+DEFAULT_SEEDS = (0, 1, 2)
+TABLE1_METHODS = ("ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined")
+
+
+def table1(seeds=None) -> list[RunSpec]:
+    """Paper Table 1 / Fig. 3-5 analogue: every method on reaching (fixed target) and circling, 100k steps."""
+    return [_spec("table1", env, method, seed, 100_000)
+            for env in ("MobileRobot-fixed", "OmniRobotCircle") for method in TABLE1_METHODS
+            for seed in seeds or DEFAULT_SEEDS]
+
+
+def random_target(seeds=None) -> list[RunSpec]:
+    """Issue 4's bar: MobileRobot with a random target. Ground-truth PPO 300k; pixel PPO and POAR over the same
+    300k, the most this grid can afford for 3 seeds of POAR (~20 min each on one core); the bar allows 1M."""
+    seeds = seeds or DEFAULT_SEEDS
+    return ([_spec("random_target", "MobileRobot", "ppo-gt", s, 300_000) for s in seeds]
+            + [_spec("random_target", "MobileRobot", m, s, 300_000) for m in ("ppo-pixels", "poar-split") for s in seeds])
+
+
+ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)
+
+
+ABLATION_STEPS = 60_000
+
+
+def alpha(seeds=None) -> list[RunSpec]:
+    """Paper Fig. 3b analogue: POAR-split on MobileRobot-fixed with alpha in 0, 1e-3, ..., 1 (60k steps; their
+    regret is compared with the first 60k steps of Table 1's pixel PPO runs)."""
+    return [_spec("alpha", "MobileRobot-fixed", "poar-split", seed, ABLATION_STEPS,
+                  f"poar-split_alpha={a:g}_60k", alpha=a)
+            for a in ALPHAS for seed in seeds or DEFAULT_SEEDS]
+
+
+#: paper Table 2 rows (w_autoencoder, w_reward, w_inverse, w_forward) -> split layouts with the default dims
+WEIGHT_SETTINGS = {
+    "a1": "autoencoder:1:200",
+    "a1i1f5": "autoencoder:1:200 inverse:1:20 forward:5:10",
+    "a10i1f1": "autoencoder:10:200 inverse:1:20 forward:1:10",
+    "a1i5f1": "autoencoder:1:200 inverse:5:20 forward:1:10",
+}
+
+
+def weights(seeds=None) -> list[RunSpec]:
+    """Paper Table 2 analogue: four weight settings in split mode on MobileRobot-fixed (60k steps), beside the
+    default a1r5i2f1 (alpha's 1e-3 runs; Table 1 has it split, combined and decoupled)."""
+    return [_spec("weights", "MobileRobot-fixed", "poar-split", seed, ABLATION_STEPS, f"poar-split_{name}_60k",
+                  layout=layout)
+            for name, layout in WEIGHT_SETTINGS.items() for seed in seeds or DEFAULT_SEEDS]
+
+
+def arm(seeds=None) -> list[RunSpec]:
+    """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance."""
+    seeds = seeds or DEFAULT_SEEDS
+    runs = [_spec("arm", "ArmButton", m, s, 100_000) for m in ("ppo-pixels", "ppo-gt", "poar-split") for s in seeds]
+    return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain",
+                         layout="autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:3",
+                         demos="data/demos/ArmButton.npz") for s in seeds]
+
+
+#: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
+EXPERIMENTS = {"table1": table1, "alpha": alpha, "weights": weights, "arm": arm}
+EXTRA_EXPERIMENTS = {"random_target": random_target}

@@ -1,0 +1,168 @@
+"""The experiment runner: a grid of (env, method, config, seed) runs, in parallel processes, into ``data/results/``.
+
+``python -m poar_lite grid --experiment table1 --jobs 2`` trains every run of the experiment that has no result yet.
+Each run trains in its own folder under ``runs/grid/`` (checkpoints live there, so a run cut off by Ctrl-C or a crash
+resumes where it stopped), and once finished its small files are copied to
+``data/results/<env>/<label>/seed<k>/`` (keyed by what the run is, see ``experiments.py``):
+
+* ``metrics.csv``: one row per PPO update (the learning curve and every loss);
+* ``summary.json``: final greedy evaluation, the expert's return, the policy regret, wall time;
+* ``config.json``: every config field of the run;
+* ``provenance.json``: the exact command that reproduces this run alone, the grid command, the git commit, package
+  versions, the date, the machine and the wall time.
+
+Runs go through joblib (one process per run, one torch thread each: on a 2-core laptop two runs side by side beat one
+run with two threads), so a larger sweep can later use another joblib backend (dask, ray) unchanged.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import json
+import os
+import platform
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .experiments import ENVS, EXPERIMENTS, EXTRA_EXPERIMENTS, RunSpec
+
+RESULT_FILES = ("metrics.csv", "summary.json", "config.json")
+
+
+@dataclass
+class Grid:
+    """Where a grid writes: finished results under ``out``, working folders (checkpoints) under ``runs``."""
+
+    out: Path = Path("data/results")
+    runs: Path = Path("runs/grid")
+    threads: int = 1
+    command: str = field(default_factory=lambda: shlex.join([Path(sys.executable).name, "-m", "poar_lite", *sys.argv[1:]]))
+
+    def result_dir(self, spec: RunSpec) -> Path:
+        return self.out / spec.key
+
+    def is_done(self, spec: RunSpec) -> bool:
+        summary = self.result_dir(spec) / "summary.json"
+        return summary.is_file() and json.loads(summary.read_text()).get("steps") == spec.steps
+
+    def run(self, spec: RunSpec) -> dict:
+        """Train one run (resuming its checkpoint if there is one) and publish its results; returns its summary."""
+        import torch
+
+        from .experiment import train
+
+        torch.set_num_threads(self.threads)
+        start = time.perf_counter()
+        summary = train(spec.env_id, spec.method, spec.steps, seed=spec.seed, run_dir=self.runs / spec.key,
+                        progress_bar=False, eval_episodes=spec.eval_episodes, **spec.overrides)
+        target = self.result_dir(spec)
+        target.mkdir(parents=True, exist_ok=True)
+        for name in RESULT_FILES:
+            shutil.copyfile(self.runs / spec.key / name, target / name)
+        (target / "provenance.json").write_text(json.dumps(self.provenance(spec, time.perf_counter() - start), indent=2))
+        return summary
+
+    def provenance(self, spec: RunSpec, wall_time_s: float) -> dict:
+        return {"run_command": spec.command(), "grid_command": self.command,
+                "git_commit": _git("rev-parse", "HEAD"), "git_dirty": bool(_git("status", "--porcelain", "--", "poar_lite", "envs")),
+                "date_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+                "machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+                            "cpu_count": os.cpu_count(), "torch_threads": self.threads},
+                "versions": _versions(), "wall_time_s": round(wall_time_s, 1),
+                "note": "wall time of this session's part of the run; a resumed run's earlier parts are not included"}
+
+
+def _git(*args: str) -> str:
+    try:
+        return subprocess.run(["git", *args], capture_output=True, text=True, check=True,
+                              cwd=Path(__file__).resolve().parent).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version()}
+    for name in ("poar_lite", "torch", "gymnasium", "pymunk", "mujoco", "numpy", "scikit-learn"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def _run_in_worker(grid: Grid, spec: RunSpec) -> tuple[RunSpec, dict | None, str | None]:
+    try:
+        return spec, grid.run(spec), None
+    except Exception as err:  # one failed run must not take the grid down; it is reported at the end
+        return spec, None, f"{type(err).__name__}: {err}"
+
+
+def run_grid(specs: list[RunSpec], grid: Grid, jobs: int = 2, progress_bar: bool = True) -> list[tuple]:
+    """Train every spec without a finished result, ``jobs`` at a time; returns ``(spec, summary, error)`` rows."""
+    from joblib import Parallel, delayed
+    from tqdm.auto import tqdm
+
+    pending = [spec for spec in specs if not grid.is_done(spec)]
+    print(f"{len(specs)} runs, {len(specs) - len(pending)} already finished, {len(pending)} to train ({jobs} at a time)")
+    if not pending:
+        return []
+    # longest first, so the last minutes are not one long run on one core
+    pending.sort(key=lambda s: -s.cost)
+    jobs_iter = Parallel(n_jobs=jobs, return_as="generator_unordered")(
+        delayed(_run_in_worker)(grid, spec) for spec in pending)
+    rows = []
+    with tqdm(total=len(pending), desc="grid", unit="run", disable=not progress_bar) as bar:
+        for spec, summary, error in jobs_iter:
+            rows.append((spec, summary, error))
+            bar.update()
+            if error:
+                bar.write(f"FAILED {spec.key}: {error}")
+            else:
+                bar.write(f"{spec.key}: eval {summary['eval_return_mean']:.1f} (expert {summary['expert_return']:.1f}), "
+                          f"{summary['wall_time_s']:.0f} s")
+    failed = [row for row in rows if row[2]]
+    if failed:
+        print(f"{len(failed)} runs failed; run the same command again to retry them")
+    return rows
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m poar_lite grid", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--experiment", action="append", choices=list(EXPERIMENTS) + list(EXTRA_EXPERIMENTS),
+                        help=f"experiment to run (repeatable); default: {' '.join(EXPERIMENTS)}")
+    parser.add_argument("--env", action="append", choices=list(ENVS), help="only runs on this env (repeatable)")
+    parser.add_argument("--seeds", type=int, nargs="+", help="seeds (default: the experiment's, 0 1 2)")
+    parser.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads per run")
+    parser.add_argument("--out", default="data/results", help="where finished runs' files go")
+    parser.add_argument("--runs", default="runs/grid", help="working folders with checkpoints")
+    parser.add_argument("--list", action="store_true", help="print the runs and their state, train nothing")
+    args = parser.parse_args(argv)
+    if args.jobs < 1 or args.threads < 1:
+        parser.error("--jobs and --threads must be >= 1")
+    # a run that two experiments share (equal specs: the experiment's name is not compared) is trained once
+    specs = list(dict.fromkeys(spec for name in (args.experiment or EXPERIMENTS)
+                               for spec in {**EXPERIMENTS, **EXTRA_EXPERIMENTS}[name](args.seeds)))
+    if args.env:
+        specs = [spec for spec in specs if spec.env in args.env]
+    grid = Grid(out=Path(args.out), runs=Path(args.runs), threads=args.threads)
+    if args.list:
+        for spec in specs:
+            print(f"{'done' if grid.is_done(spec) else 'todo'}  {spec.key:60s} {spec.steps:>8d} steps  ~{spec.cost / 60:.0f} min")
+        total = sum(spec.cost for spec in specs if not grid.is_done(spec))
+        print(f"left: ~{total / 3600:.1f} h of one core, ~{total / 3600 / args.jobs:.1f} h with --jobs {args.jobs}")
+        return 0
+    rows = run_grid(specs, grid, jobs=args.jobs)
+    return 1 if any(error for _, _, error in rows) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
