@@ -45,7 +45,8 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
             {"env_id": env_id, "method": method, "steps": steps, "algorithm": model.algorithm,
              "config": _jsonable(model.config.__dict__)}, indent=2))
     start = time.perf_counter()
-    model.learn(steps, progress_bar=progress_bar)
+    graph = _state_graph(model, run_dir, steps)
+    model.learn(steps, progress_bar=progress_bar, callback=graph)
     returns = model.evaluate(eval_episodes)
     target = expert_return(env_id, {k: v for k, v in model.config.env_kwargs.items() if k != "obs_mode"})
     history_steps = [row["global_step"] for row in model.history]
@@ -53,12 +54,54 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
     summary = {"env_id": env_id, "method": method, "seed": seed, "steps": steps,
                "eval_return_mean": float(returns.mean()), "eval_return_std": float(returns.std()),
                "expert_return": target, "policy_regret": _regret(history_steps, curve, target),
-               "wall_time_s": time.perf_counter() - start}
+               "wall_time_s": time.perf_counter() - start, **state_quality(model)}
     _save_curve(model.history, run_dir / "learning_curve.png", f"{method} seed {seed}", target)
     summary_path.write_text(json.dumps(summary, indent=2))
     print(f"{run_dir}: eval return {summary['eval_return_mean']:.1f} +- {summary['eval_return_std']:.1f} "
           f"(expert {target:.1f})")
     return summary
+
+
+def _state_graph(model, run_dir: Path, steps: int):
+    """For pixel runs: a StateGraph callback taking ~10 snapshots over the run (3-D PCA), each saved at once to
+    ``state_graph.npz`` (so a resumed run keeps the earlier ones), PNGs and ``evolution.gif`` in ``state_graph/``."""
+    if not model.pixels:
+        return None
+    from .state_graph import StateGraph, load_snapshots
+
+    n_updates = -(-steps // model.config.batch_size)
+    graph = StateGraph(every=max(1, n_updates // 10), dims=3, display=False, run_dir=run_dir)
+    path = run_dir / "state_graph.npz"
+    if path.is_file():
+        graph.snapshots = [snap for snap in load_snapshots(path) if snap["update"] <= model.update]
+
+    def callback(m):
+        count = len(graph.snapshots)
+        graph(m)
+        if len(graph.snapshots) > count:
+            graph.save_snapshots(path)
+
+    return callback
+
+
+def state_quality(model) -> dict:
+    """GTC of the learned state (and of its domain slice, if any) against the robot's true position, on the frames
+    of the last rollout (or a fresh one for a model loaded finished); {} for ground-truth runs."""
+    if not model.pixels:
+        return {}
+    from .metrics import ground_truth_correlation
+    from .state_graph import _robot_slice, encode, rollout_frames
+
+    rollout = getattr(model, "last_rollout", None) or model._collect_rollout()
+    obs, _, gt = rollout_frames(rollout, max_points=2048)
+    if gt is None:
+        return {}
+    states, robot = encode(model, obs), gt[:, _robot_slice(model)]
+    out = {"gtc_state": ground_truth_correlation(states, robot)[0]}
+    srl = getattr(model, "srl", None)
+    if srl is not None and "domain" in srl.layout:
+        out["gtc_domain"] = ground_truth_correlation(states[:, srl.layout.slices["domain"]], robot)[0]
+    return out
 
 
 def _regret(steps, returns, target) -> float:

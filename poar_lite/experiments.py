@@ -36,7 +36,7 @@ ENVS = {
 
 #: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64):
 #: ``python -m poar_lite grid --list`` turns these into time estimates
-SECONDS_PER_STEP = {"ppo-pixels": 1 / 700, "ppo-gt": 1 / 5000, "decoupled": 1 / 600, "poar": 1 / 260}
+SECONDS_PER_STEP = {"ppo-pixels": 1 / 600, "ppo-gt": 1 / 3000, "decoupled": 1 / 500, "poar": 1 / 250}
 ARM_RENDER_SECONDS_PER_STEP = 1 / 800
 
 
@@ -148,6 +148,17 @@ def weights(seeds=None) -> list[RunSpec]:
             for name, layout in WEIGHT_SETTINGS.items() for seed in seeds or DEFAULT_SEEDS]
 
 
+DOMAIN_LAYOUT_2D = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:2"
+
+
+def domain(seeds=None) -> list[RunSpec]:
+    """Issue 5: POAR-split with the domain-resemblance prior on MobileRobot-fixed and the circling task (100k steps,
+    2 seeds: a first look; Table 1's poar-split runs are the same without it)."""
+    demos = {"MobileRobot-fixed": "data/demos/MobileRobot.npz", "OmniRobotCircle": "data/demos/OmniRobotCircle.npz"}
+    return [_spec("domain", env, "poar-split", seed, 100_000, "poar-split_domain", layout=DOMAIN_LAYOUT_2D,
+                  demos=path) for env, path in demos.items() for seed in seeds or (0, 1)]
+
+
 def arm(seeds=None) -> list[RunSpec]:
     """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance."""
     seeds = seeds or DEFAULT_SEEDS
@@ -158,5 +169,5 @@ def arm(seeds=None) -> list[RunSpec]:
 
 
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
-EXPERIMENTS = {"table1": table1, "alpha": alpha, "weights": weights, "arm": arm}
+EXPERIMENTS = {"table1": table1, "domain": domain, "alpha": alpha, "weights": weights, "arm": arm}
 EXTRA_EXPERIMENTS = {"random_target": random_target}

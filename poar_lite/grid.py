@@ -8,6 +8,7 @@ resumes where it stopped), and once finished its small files are copied to
 * ``metrics.csv``: one row per PPO update (the learning curve and every loss);
 * ``summary.json``: final greedy evaluation, the expert's return, the policy regret, wall time;
 * ``config.json``: every config field of the run;
+* ``state_graph.npz``: ~10 snapshots of the learned states over training, PCA to 3-D (pixel runs);
 * ``provenance.json``: the exact command that reproduces this run alone, the grid command, the git commit, package
   versions, the date, the machine and the wall time.
 
@@ -31,7 +32,7 @@ from pathlib import Path
 
 from .experiments import ENVS, EXPERIMENTS, EXTRA_EXPERIMENTS, RunSpec
 
-RESULT_FILES = ("metrics.csv", "summary.json", "config.json")
+RESULT_FILES = ("metrics.csv", "summary.json", "config.json", "state_graph.npz")
 
 
 @dataclass
@@ -63,7 +64,8 @@ class Grid:
         target = self.result_dir(spec)
         target.mkdir(parents=True, exist_ok=True)
         for name in RESULT_FILES:
-            shutil.copyfile(self.runs / spec.key / name, target / name)
+            if (self.runs / spec.key / name).is_file():  # ground-truth runs have no state graph
+                shutil.copyfile(self.runs / spec.key / name, target / name)
         (target / "provenance.json").write_text(json.dumps(self.provenance(spec, time.perf_counter() - start), indent=2))
         return summary
 
@@ -139,6 +141,7 @@ def main(argv=None) -> int:
     parser.add_argument("--experiment", action="append", choices=list(EXPERIMENTS) + list(EXTRA_EXPERIMENTS),
                         help=f"experiment to run (repeatable); default: {' '.join(EXPERIMENTS)}")
     parser.add_argument("--env", action="append", choices=list(ENVS), help="only runs on this env (repeatable)")
+    parser.add_argument("--method", action="append", help="only runs of this method (repeatable)")
     parser.add_argument("--seeds", type=int, nargs="+", help="seeds (default: the experiment's, 0 1 2)")
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads per run")
@@ -153,6 +156,8 @@ def main(argv=None) -> int:
                                for spec in {**EXPERIMENTS, **EXTRA_EXPERIMENTS}[name](args.seeds)))
     if args.env:
         specs = [spec for spec in specs if spec.env in args.env]
+    if args.method:
+        specs = [spec for spec in specs if spec.method in args.method]
     grid = Grid(out=Path(args.out), runs=Path(args.runs), threads=args.threads)
     if args.list:
         for spec in specs:

@@ -62,7 +62,11 @@ class POARConfig(PPOConfig):
     demos: str | None = None
     """expert demonstration file (.npz) for a "domain" prior in the layout"""
     domain_samples: int = 256
-    """demonstration rows drawn for each SRL step's MMD"""
+    """demonstration rows drawn for each SRL step's MMD (the file must hold at least this many)"""
+    domain_on: str = "state"
+    """what the domain prior pulls towards the experts' coordinates: "state" (the domain slice of s, the paper) or
+    "forward" (the forward model's prediction f(s_t, a_t), the original code; the domain item must then share the
+    forward slice, e.g. "forward:1:10 domain:1:-1")"""
 
     def __post_init__(self):
         layout = StateLayout.parse(self.layout, self.mode, self.state_dim if self.mode == "combined" else None)
@@ -85,13 +89,30 @@ class POARConfig(PPOConfig):
                              f"n_minibatches={self.n_minibatches} equal groups")
         if "domain" in layout and self.demos is None:
             raise ValueError("the layout has a 'domain' prior: POARConfig.demos must name a demonstration file")
+        if self.domain_on not in ("state", "forward"):
+            raise ValueError(f"POARConfig.domain_on={self.domain_on!r}; choose 'state' or 'forward'")
 
 
 def make_srl_model(envs, cfg) -> SRLModel:
     """The SRL model a POAR or decoupled config describes, for a vector env's spaces."""
     return SRLModel(envs.single_observation_space, envs.single_action_space,
                     StateLayout.parse(cfg.layout, cfg.mode, cfg.state_dim),
-                    inverse_loss=cfg.inverse_loss, reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden)
+                    inverse_loss=cfg.inverse_loss, reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden,
+                    domain_on=getattr(cfg, "domain_on", "state"))
+
+
+def domain_targets(cfg, layout: StateLayout) -> torch.Tensor:
+    """The experts' robot coordinates ``(N, dim)`` for the domain prior, checked against the layout and config."""
+    demos = load_demos(cfg.demos, min_rows=cfg.domain_samples)
+    coords = demos.robot_positions.shape[1]
+    width = layout.slices["domain"].stop - layout.slices["domain"].start
+    if cfg.domain_on == "state" and width != coords:
+        raise ValueError(f"POARConfig.demos {cfg.demos}: robot positions have {coords} dims but the layout's domain "
+                         f"slice has {width}; make its dim {coords}")
+    if cfg.domain_on == "forward" and width < coords:
+        raise ValueError(f"POARConfig.demos {cfg.demos}: robot positions have {coords} dims but the forward slice "
+                         f"that domain_on='forward' pulls has only {width}")
+    return torch.as_tensor(demos.robot_positions)
 
 
 class POAR(PPO):
@@ -112,13 +133,8 @@ class POAR(PPO):
             "srl": torch.optim.Adam(self.srl.parameters(), lr=cfg.srl_learning_rate, eps=cfg.adam_eps),
         }
         self.domain_positions = None
-        if "domain" in self.srl.layout:
-            demos = load_demos(cfg.demos)
-            width = self.srl.layout.slices["domain"].stop - self.srl.layout.slices["domain"].start
-            if demos.robot_positions.shape[1] != width:
-                raise ValueError(f"POARConfig.demos {cfg.demos}: robot positions have {demos.robot_positions.shape[1]} "
-                                 f"dims but the layout's domain slice has {width}")
-            self.domain_positions = torch.as_tensor(demos.robot_positions)
+        if "domain" in self.srl.layout:  # checked here, before any training step
+            self.domain_positions = domain_targets(cfg, self.srl.layout)
 
     def _modules(self) -> dict[str, nn.Module]:
         return {"policy": self.agent, "srl": self.srl}

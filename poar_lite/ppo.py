@@ -176,6 +176,7 @@ class PPO(Trainer):
                                                                         cfg.anneal_lr)
         t0 = time.perf_counter()
         rollout = self._collect_rollout()
+        self.last_rollout = rollout  # what callbacks (the state graph) may look at after the iteration
         t1 = time.perf_counter()
         advantages, returns = self._advantages(rollout)
         metrics = self._update(rollout, advantages, returns)
@@ -195,6 +196,7 @@ class PPO(Trainer):
         rewards, values, done = torch.empty((T, N)), torch.empty((T, N)), torch.empty((T, N), dtype=torch.bool)
         terminated = torch.empty((T, N), dtype=torch.bool)
         env_rewards = torch.empty((T, N))  # as the env gave them; `rewards` gets the truncation bootstrap added
+        ground_truth = []  # the world's coordinates of frame t + 1 (kept for the state graph and diagnostics)
         obs[0] = self._next_obs
         for t in range(T):
             logits, value, _ = self.agent(obs[t])
@@ -215,10 +217,15 @@ class PPO(Trainer):
                 reward[cut] += cfg.gamma * self.agent.heads(self.agent.encoder(final))[1]
             rewards[t], done[t], terminated[t] = reward, torch.as_tensor(ended), torch.as_tensor(term)
             obs[t + 1] = torch.as_tensor(next_obs)
+            if "ground_truth" in infos:
+                ground_truth.append(np.asarray(infos["ground_truth"], dtype=np.float32))
         self._next_obs = obs[T].clone()
         last_value = self.agent(obs[T])[1]
-        return {"obs": obs, "actions": actions, "logprobs": logprobs, "rewards": rewards, "values": values,
-                "done": done, "terminated": terminated, "last_value": last_value, "env_rewards": env_rewards}
+        rollout = {"obs": obs, "actions": actions, "logprobs": logprobs, "rewards": rewards, "values": values,
+                   "done": done, "terminated": terminated, "last_value": last_value, "env_rewards": env_rewards}
+        if len(ground_truth) == T:
+            rollout["ground_truth"] = torch.as_tensor(np.stack(ground_truth))  # (T, N, G)
+        return rollout
 
     @staticmethod
     def gae(rewards, values, done, last_value, gamma: float, lam: float):

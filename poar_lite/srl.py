@@ -14,7 +14,9 @@ slice::
 
 Priors: ``autoencoder`` (alias ``reconstruction``), ``forward``, ``inverse``, ``reward`` and ``domain`` (alias
 ``domain_resemblance``: MMD between its slice of the states and expert ground-truth coordinates, given as
-``domain_samples``; its dim must be the coordinates' dim).
+``domain_samples``; its dim must be the coordinates' dim). With ``domain_on="forward"`` (the original code's
+choice) the MMD is taken on the forward model's prediction f(s_t, a_t) instead, its first coordinates, for the
+transitions that do not cross a reset; the domain item then shares the forward slice (``forward:1:10 domain:1:-1``).
 """
 from __future__ import annotations
 
@@ -35,6 +37,8 @@ from .mmd import DEFAULT_BANDWIDTHS, mmd2
 from .reward import RewardModel
 
 PRIOR_NAMES = ("autoencoder", "forward", "inverse", "reward", "domain")
+#: what the domain prior pulls towards the experts' coordinates: the encoder's state (paper) or f(s_t, a_t) (code)
+DOMAIN_TARGETS = ("state", "forward")
 PRIOR_ALIASES = {"reconstruction": "autoencoder", "domain_resemblance": "domain"}
 LAYOUT_MODES = ("split", "combined")
 SHARE_PREVIOUS = -1
@@ -189,8 +193,11 @@ class SRLModel(nn.Module):
                  layout: StateLayout | str | Sequence[PriorSpec], state_dim: int | None = None,
                  mode: str | None = None, inverse_loss: str | None = None, reward_loss: str = "sign",
                  head_hidden: dict | None = None, mlp_hidden: Sequence[int] = (64, 64),
-                 mmd_bandwidths: Sequence[float] = DEFAULT_BANDWIDTHS):
+                 mmd_bandwidths: Sequence[float] = DEFAULT_BANDWIDTHS, domain_on: str = "state"):
         super().__init__()
+        if domain_on not in DOMAIN_TARGETS:
+            raise ValueError(f"domain_on={domain_on!r}; choose one of {DOMAIN_TARGETS}")
+        self.domain_on = domain_on
         if isinstance(layout, StateLayout):
             if mode not in (None, layout.mode) or state_dim not in (None, layout.state_dim):
                 raise ValueError(f"mode={mode!r}, state_dim={state_dim!r} disagree with the given layout {layout}; "
@@ -215,6 +222,10 @@ class SRLModel(nn.Module):
                               if "inverse" in layout else None)
         self.reward_model = (RewardModel(width["reward"], loss=reward_loss, **hidden["reward"])
                              if "reward" in layout else None)
+        if "domain" in layout and domain_on == "forward" and (
+                self.forward_model is None or layout.slices["domain"] != layout.slices["forward"]):
+            raise ValueError("domain_on='forward' applies the MMD to the forward model's prediction: the layout needs a "
+                             "forward prior and a domain item sharing its slice, e.g. 'forward:1:10 domain:1:-1'")
 
     # -- inputs ---------------------------------------------------------------------------------------------------
     @property
@@ -343,8 +354,15 @@ class SRLModel(nn.Module):
             if domain_samples is None:
                 raise ValueError("domain_samples (K, dim) expert coordinates are needed by the layout's domain prior, "
                                  "got None")
-            s = part["domain"]
-            losses["domain"] = mmd2(frame_states[:, s], self._floats(domain_samples), self.mmd_bandwidths)
+            domain_samples = self._floats(domain_samples)
+            if self.domain_on == "state":  # the paper: the slice of every frame's state
+                pulled = frame_states[:, part["domain"]]
+            else:  # the original code: the forward model's prediction of s_t+1, its first coordinates
+                pulled = self.forward_model(state[:, part["forward"]], actions)[:, :domain_samples.shape[1]]
+                if mask is not None:
+                    pulled = pulled[mask > 0]
+            losses["domain"] = (mmd2(pulled, domain_samples, self.mmd_bandwidths) if len(pulled)
+                                else domain_samples.new_zeros(()))
         return losses
 
     def _weighted(self, losses: dict) -> tuple[torch.Tensor, dict]:
