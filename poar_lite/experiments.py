@@ -148,15 +148,28 @@ def weights(seeds=None) -> list[RunSpec]:
             for name, layout in WEIGHT_SETTINGS.items() for seed in seeds or DEFAULT_SEEDS]
 
 
+def schedule(seeds=None) -> list[RunSpec]:
+    """Why POAR trails pixel PPO (issue 4): with the original decaying schedule (beta = 20) optimizer 2's learning rate
+    summed over a whole run is that of ~N/20 updates at lr2_0, most of it in the first tenth. POAR-split with a
+    constant lr2 on MobileRobot-fixed, 100k steps, against Table 1's poar-split."""
+    return [_spec("schedule", "MobileRobot-fixed", "poar-split", seed, 100_000, "poar-split_srl=constant",
+                  srl_schedule="constant") for seed in seeds or DEFAULT_SEEDS]
+
+
 DOMAIN_LAYOUT_2D = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:2"
 
 
 def domain(seeds=None) -> list[RunSpec]:
-    """Issue 5: POAR-split with the domain-resemblance prior on MobileRobot-fixed and the circling task (100k steps,
-    2 seeds: a first look; Table 1's poar-split runs are the same without it)."""
+    """Issue 5: POAR-split with and without the domain-resemblance prior on MobileRobot-fixed and the circling task
+    (100k steps, 2 seeds: a first look). Both with a constant lr2: under the decaying schedule the prior gets too
+    little learning rate to move the state (notebook 07). MobileRobot's runs without it are ``schedule``'s."""
     demos = {"MobileRobot-fixed": "data/demos/MobileRobot.npz", "OmniRobotCircle": "data/demos/OmniRobotCircle.npz"}
-    return [_spec("domain", env, "poar-split", seed, 100_000, "poar-split_domain", layout=DOMAIN_LAYOUT_2D,
-                  demos=path) for env, path in demos.items() for seed in seeds or (0, 1)]
+    seeds = seeds or (0, 1)
+    runs = [_spec("domain", env, "poar-split", seed, 100_000, "poar-split_domain_srl=constant",
+                  layout=DOMAIN_LAYOUT_2D, demos=path, srl_schedule="constant")
+            for env, path in demos.items() for seed in seeds]
+    return runs + [_spec("domain", "OmniRobotCircle", "poar-split", seed, 100_000, "poar-split_srl=constant",
+                         srl_schedule="constant") for seed in seeds]
 
 
 def arm(seeds=None) -> list[RunSpec]:
@@ -169,5 +182,6 @@ def arm(seeds=None) -> list[RunSpec]:
 
 
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
-EXPERIMENTS = {"table1": table1, "domain": domain, "alpha": alpha, "weights": weights, "arm": arm}
+EXPERIMENTS = {"table1": table1, "schedule": schedule, "domain": domain, "alpha": alpha, "weights": weights,
+               "arm": arm}
 EXTRA_EXPERIMENTS = {"random_target": random_target}

@@ -1,0 +1,172 @@
+"""Reading ``data/results/``: learning curves, tables of policy regret and return, figures (notebook 09, README).
+
+``python -m poar_lite results`` prints every table as Markdown and writes the figures to ``data/results/figures/``
+(the README's table and figure come from this command).
+
+Measures, as in the paper (section 4): the *policy regret* of a run is the area between the scripted expert's mean
+return and the run's learning curve (mean return of the episodes finished in each update), integrated over env
+steps up to a budget; it is normalised by the mean regret of pixel PPO's seeds over the same budget, so pixel PPO
+scores 1 (with its own spread) and below 1 means faster learning. The *final return* is the mean of 10 greedy
+evaluation episodes after training.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .metrics import policy_regret
+
+RESULTS = Path(__file__).resolve().parent.parent / "data" / "results"
+
+
+@dataclass
+class Run:
+    """One finished run of the grid: ``data/results/<env>/<label>/seed<k>/``."""
+
+    env: str
+    label: str
+    seed: int
+    summary: dict
+    steps: np.ndarray
+    """(K,) env steps at the end of each update"""
+    returns: np.ndarray
+    """(K,) mean return of the episodes that ended in that update (NaN: none ended)"""
+    folder: Path
+
+    def curve(self, budget: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The learning curve without NaNs, cut at ``budget`` steps: ``(steps, returns)``."""
+        keep = ~np.isnan(self.returns)
+        if budget is not None:
+            keep &= self.steps <= budget
+        return self.steps[keep], self.returns[keep]
+
+    def regret(self, budget: int | None = None) -> float:
+        steps, returns = self.curve(budget)
+        return policy_regret(steps, returns, self.summary["expert_return"]) if len(steps) >= 2 else math.nan
+
+
+def load_runs(root: str | Path = RESULTS) -> list[Run]:
+    """Every finished run under ``root`` (those with a ``summary.json``), sorted by env, label, seed."""
+    runs = []
+    for summary_path in sorted(Path(root).glob("*/*/seed*/summary.json")):
+        folder = summary_path.parent
+        with open(folder / "metrics.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        runs.append(Run(env=folder.parent.parent.name, label=folder.parent.name, seed=int(folder.name[4:]),
+                        summary=json.loads(summary_path.read_text()),
+                        steps=np.array([float(r["global_step"]) for r in rows]),
+                        returns=np.array([float(r["charts/episodic_return"]) for r in rows]), folder=folder))
+    return runs
+
+
+def select(runs: list[Run], env: str, label: str) -> list[Run]:
+    return [run for run in runs if run.env == env and run.label == label]
+
+
+def table(runs: list[Run], env: str, labels: list[str], budget: int | None = None,
+          reference: str = "ppo-pixels") -> list[dict]:
+    """One row per label present: seeds, regret normalised by ``reference`` (mean +- std over seeds), final return.
+
+    ``budget``: integrate regret up to this many steps (default: each run's full length; give it when the runs
+    compared have different lengths).
+    """
+    ref = [run.regret(budget) for run in select(runs, env, reference)]
+    ref_mean = float(np.mean(ref)) if ref else math.nan
+    rows = []
+    for label in labels:
+        chosen = select(runs, env, label)
+        if not chosen:
+            continue
+        regrets = np.array([run.regret(budget) for run in chosen]) / ref_mean
+        finals = np.array([run.summary["eval_return_mean"] for run in chosen])
+        gtc = [run.summary["gtc_state"] for run in chosen if "gtc_state" in run.summary]
+        rows.append({"label": label, "seeds": len(chosen), "regret": float(regrets.mean()),
+                     "regret_std": float(regrets.std()), "final": float(finals.mean()), "final_std": float(finals.std()),
+                     "gtc": float(np.mean(gtc)) if gtc else math.nan,
+                     "steps": int(budget or max(run.summary["steps"] for run in chosen))})
+    return rows
+
+
+def markdown(rows: list[dict], title: str = "") -> str:
+    """A table as Markdown (what the README shows)."""
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| method | seeds | policy regret / pixel PPO | final greedy return | GTC of s |", "|---|---|---|---|---|"]
+    for r in rows:
+        gtc = "" if math.isnan(r["gtc"]) else f"{r['gtc']:.2f}"
+        lines.append(f"| {r['label']} | {r['seeds']} | {r['regret']:.3f} +- {r['regret_std']:.3f} | "
+                     f"{r['final']:.1f} +- {r['final_std']:.1f} | {gtc} |")
+    return "\n".join(lines)
+
+
+def mean_curve(runs: list[Run], grid_points: int = 100, window: int = 5, budget: int | None = None):
+    """Mean and std over seeds of the smoothed curves, on a common step grid: ``(steps, mean, std)``."""
+    from .plots import smooth
+
+    top = min(run.steps.max() for run in runs) if budget is None else budget
+    grid = np.linspace(min(run.steps.min() for run in runs), top, grid_points)
+    curves = []
+    for run in runs:
+        values = smooth(run.returns, window)
+        keep = ~np.isnan(values)
+        curves.append(np.interp(grid, run.steps[keep], values[keep]))
+    curves = np.array(curves)
+    return grid, curves.mean(0), curves.std(0)
+
+
+def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | None = None, title: str = ""):
+    """Mean learning curves with a one-std band per label on ``ax``; the expert's return dashed."""
+    target = None
+    for label in labels:
+        chosen = select(runs, env, label)
+        if not chosen:
+            continue
+        steps, mean, std = mean_curve(chosen, budget=budget)
+        line, = ax.plot(steps, mean, label=f"{label} ({len(chosen)})")
+        ax.fill_between(steps, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
+        target = chosen[0].summary["expert_return"]
+    if target is not None:
+        ax.axhline(target, ls="--", color="grey", lw=1, label="scripted expert")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("episode return")
+    ax.set_title(title or env, fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    return ax
+
+
+TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined"]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m poar_lite results", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--root", default=str(RESULTS), help="the results folder")
+    parser.add_argument("--figures", default=None, help="where to write figures (default: <root>/figures)")
+    args = parser.parse_args(argv)
+    runs = load_runs(args.root)
+    print(f"{len(runs)} finished runs in {args.root}\n")
+    for env in ("MobileRobot-fixed", "OmniRobotCircle"):
+        rows = table(runs, env, TABLE1_LABELS)
+        if rows:
+            print(markdown(rows, f"{env}, {rows[0]['steps']:,} steps") + "\n")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figures = Path(args.figures or Path(args.root) / "figures")
+    figures.mkdir(parents=True, exist_ok=True)
+    envs = [env for env in ("MobileRobot-fixed", "OmniRobotCircle") if any(run.env == env for run in runs)]
+    if envs:
+        fig, axes = plt.subplots(1, len(envs), figsize=(6 * len(envs), 3.8), squeeze=False)
+        for ax, env in zip(axes[0], envs):
+            plot_curves(ax, runs, env, TABLE1_LABELS)
+        fig.tight_layout()
+        fig.savefig(figures / "table1_curves.png", dpi=90)
+        print(f"figure: {figures / 'table1_curves.png'}")
+    return 0
