@@ -12,6 +12,14 @@ parts:
       - file: notebooks/04_ppo_from_pixels
       - file: notebooks/05_decoupled_srl
       - file: notebooks/06_poar
+  - caption: Beyond the priors
+    chapters:
+      - file: notebooks/07_domain_resemblance
+      - file: notebooks/08_state_graph
+  - caption: Experiments
+    chapters:
+      - file: notebooks/09_results
+      - file: notebooks/10_mujoco_arm
   - caption: Reference
     chapters:
       - file: symbols

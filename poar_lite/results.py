@@ -135,7 +135,8 @@ def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | 
     ax.set_xlabel("environment steps")
     ax.set_ylabel("episode return")
     ax.set_title(title or env, fontsize=10)
-    ax.legend(fontsize=7, loc="lower right")
+    if ax.lines:
+        ax.legend(fontsize=7, loc="lower right")
     return ax
 
 

@@ -171,7 +171,9 @@ class StateGraph:
         with_truth = self.ground_truth and snap["robot"] is not None
         if self._fig is None:
             self._fig, self._axes = self._make_figure(with_truth)
-        low, high = float(np.min(snap["rewards"])), float(np.max(snap["rewards"]))
+        # symmetric limits: a reward of 0 is the colour map's neutral middle, penalties blue, rewards red
+        high = max(float(np.max(np.abs(snap["rewards"]))), 1e-6)
+        low = -high
         plot_state_graph(self._axes[0], snap["points"], snap["rewards"], ratio=snap["ratio"], vmin=low, vmax=high,
                          title=f"learned states, update {snap['update']} (step {snap['step']:,})")
         if with_truth:

@@ -1,0 +1,88 @@
+"""The experiment runner (grid.py, experiments.py) and the results reader (results.py), on tiny runs."""
+import json
+import shlex
+
+import numpy as np
+import pytest
+
+from poar_lite.experiments import EXPERIMENTS, EXTRA_EXPERIMENTS, RunSpec
+from poar_lite.grid import Grid, main, run_grid
+from poar_lite.results import load_runs, markdown, mean_curve, table
+
+TINY = (("checkpoint_every", 0), ("n_envs", 2), ("n_minibatches", 2), ("n_steps", 16))
+
+
+def _spec(method="ppo-gt", seed=0, steps=96, label=""):
+    return RunSpec("MobileRobot-fixed", method, seed, steps, label, TINY, experiment="test", eval_episodes=1)
+
+
+def test_specs_are_keyed_by_what_they_train():
+    a, b = _spec(), _spec()
+    assert a == b and len({a, b}) == 1  # the experiment's name is not part of the identity
+    assert a.key == "MobileRobot-fixed/ppo-gt/seed0"
+    assert a.overrides["env_kwargs"] == {"random_target": False}
+    args = shlex.split(a.command())
+    assert args[:4] == ["python", "-m", "poar_lite", "train"] and "--env-kwargs" in args
+    every = [spec for make in {**EXPERIMENTS, **EXTRA_EXPERIMENTS}.values() for spec in make()]
+    assert all(spec.cost > 0 for spec in every)
+    # the grid's runs that two experiments ask for are one run: all keys of distinct specs differ
+    distinct = set(every)
+    assert len({spec.key for spec in distinct}) == len(distinct)
+
+
+def test_grid_trains_publishes_and_skips(tmp_path, capsys):
+    grid = Grid(out=tmp_path / "results", runs=tmp_path / "runs", command="test")
+    specs = [_spec(seed=0), _spec(seed=1)]
+    rows = run_grid(specs, grid, jobs=1, progress_bar=False)
+    assert [error for _, _, error in rows] == [None, None]
+    folder = tmp_path / "results" / "MobileRobot-fixed" / "ppo-gt" / "seed0"
+    assert sorted(p.name for p in folder.iterdir()) == ["config.json", "metrics.csv", "provenance.json", "summary.json"]
+    provenance = json.loads((folder / "provenance.json").read_text())
+    for field in ("run_command", "grid_command", "git_commit", "date_utc", "machine", "versions", "wall_time_s"):
+        assert field in provenance
+    assert provenance["versions"]["torch"] and provenance["run_command"] == specs[0].command()
+    assert grid.is_done(specs[0]) and not grid.is_done(_spec(steps=128))
+    assert run_grid(specs, grid, jobs=1, progress_bar=False) == []  # finished: nothing to do
+    assert "2 already finished" in capsys.readouterr().out
+
+
+def test_a_failed_run_is_reported_not_fatal(tmp_path):
+    grid = Grid(out=tmp_path / "results", runs=tmp_path / "runs", command="test")
+    bad = RunSpec("MobileRobot-fixed", "ppo-gt", 0, 96, "bad", TINY + (("n_epochs", 0),), eval_episodes=1)
+    rows = run_grid([bad, _spec()], grid, jobs=1, progress_bar=False)
+    errors = {spec.key: error for spec, _, error in rows}
+    assert "n_epochs" in errors[bad.key] and errors[_spec().key] is None
+
+
+def test_results_tables_normalise_by_pixel_ppo(tmp_path):
+    grid = Grid(out=tmp_path / "results", runs=tmp_path / "runs", command="test")
+    # a pixel run as the reference and a ground-truth run, both tiny
+    specs = [_spec("ppo-pixels", steps=1024), _spec("ppo-gt", steps=1024)]  # each env ends 2 episodes
+    run_grid(specs, grid, jobs=1, progress_bar=False)
+    runs = load_runs(tmp_path / "results")
+    assert [(r.label, r.seed) for r in runs] == [("ppo-gt", 0), ("ppo-pixels", 0)]
+    rows = {row["label"]: row for row in table(runs, "MobileRobot-fixed", ["ppo-pixels", "ppo-gt"])}
+    assert rows["ppo-pixels"]["regret"] == pytest.approx(1.0)
+    pixel = runs[1]
+    steps, returns = pixel.curve()
+    assert len(steps) >= 2  # the regret by hand, trapezoids
+    gap = pixel.summary["expert_return"] - returns
+    assert pixel.regret() == pytest.approx(np.sum((gap[1:] + gap[:-1]) / 2 * np.diff(steps)))
+    assert "| ppo-gt | 1 |" in markdown(list(rows.values()))
+
+
+def test_mean_curve_bands():
+    from poar_lite.results import Run
+
+    steps = np.arange(1, 11) * 100.0
+    runs = [Run("e", "l", s, {"expert_return": 1.0}, steps, np.full(10, float(s)), None) for s in (0, 2)]
+    grid, mean, std = mean_curve(runs, grid_points=5, window=1)
+    np.testing.assert_allclose(mean, 1.0)
+    np.testing.assert_allclose(std, 1.0)
+    assert grid[0] == 100 and grid[-1] == 1000
+
+
+def test_grid_list_command(capsys):
+    assert main(["--list", "--experiment", "alpha"]) == 0
+    out = capsys.readouterr().out
+    assert "MobileRobot-fixed/poar-split_alpha=0_60k/seed0" in out and "left:" in out
