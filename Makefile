@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 PIP    := $(BIN)/python -m pip install --disable-pip-version-check -q -c constraints.txt
 export MUJOCO_GL ?= egl
 
-.PHONY: run tour test unit notebooks book lab demos bench-envs bench clean
+.PHONY: run tour test unit notebooks book lab demos experiments results bench-envs bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -52,6 +52,12 @@ lab: $(VENV)/.installed-test
 
 demos: $(VENV)/.installed  ## regenerate data/demos (deterministic)
 	$(BIN)/python -m poar_lite demos
+
+experiments: $(VENV)/.installed  ## the paper's experiments into data/results (resumable; `grid --list` shows what is left)
+	OMP_NUM_THREADS=1 $(BIN)/python -m poar_lite grid --jobs 2
+
+results: $(VENV)/.installed  ## tables (Markdown) and figures from data/results
+	$(BIN)/python -m poar_lite results
 
 bench-envs: $(VENV)/.installed
 	$(BIN)/python -m poar_lite bench-envs

@@ -34,9 +34,11 @@ ENVS = {
     "ArmButton": (ARM, {}),
 }
 
-#: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64):
-#: ``python -m poar_lite grid --list`` turns these into time estimates
-SECONDS_PER_STEP = {"ppo-pixels": 1 / 600, "ppo-gt": 1 / 3000, "decoupled": 1 / 500, "poar": 1 / 250}
+#: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64; the grid's
+#: own wall times on this 2-core machine): ``python -m poar_lite grid --list`` turns these into time estimates
+SECONDS_PER_STEP = {"ppo-pixels": 1 / 450, "ppo-gt": 1 / 3000, "decoupled": 1 / 800, "poar": 1 / 165}
+#: the decoupled baseline's offline stage: 250 random episodes, 3000 SRL steps of 256 transitions
+DECOUPLED_PRETRAIN_SECONDS = 480
 ARM_RENDER_SECONDS_PER_STEP = 1 / 800
 
 
@@ -78,7 +80,7 @@ class RunSpec:
         per_step = SECONDS_PER_STEP[family]
         if self.env == "ArmButton" and self.method != "ppo-gt":
             per_step += ARM_RENDER_SECONDS_PER_STEP
-        return self.steps * per_step
+        return self.steps * per_step + (DECOUPLED_PRETRAIN_SECONDS if family == "decoupled" else 0)
 
     def command(self) -> str:
         """The ``python -m poar_lite train`` command that trains this run alone."""
