@@ -7,8 +7,8 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
 
 * MobileRobot-fixed and OmniRobotCircle, 100k steps: the budget in which pixel PPO and POAR visibly learn the
   fixed-target reaching task on a CPU (notebook 06), so the comparison says something; the circling task gets the
-  same budget to keep the grid within a couple of hours on 2 cores. The paper trained for millions of steps;
-  curves over 100k steps measure early sample efficiency, which is what policy regret rewards most anyway.
+  same budget. The paper trained for millions of steps; curves over 100k steps measure early sample efficiency,
+  which is what policy regret rewards most anyway.
 * the alpha and weight ablations, 60k steps: the part of the 100k curves where the methods differ most; their
   regret is set against pixel PPO's over the same first 60k steps.
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
@@ -17,6 +17,14 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
 
 ``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
 grid (longest first) and by ``grid --list`` to say how long what is left will take.
+
+What it costs, measured: with two runs side by side on this 2-core machine, a 100k-step POAR run takes ~10 min, pixel
+PPO ~4 min, the decoupled baseline ~18 min (16 of them its offline stage: 3000 SRL steps on 250 random episodes,
+the original's recipe, which we do not shorten: that would weaken the baseline). The default grid is 84 runs, about
+5 hours with ``--jobs 2`` (``grid --list`` prints the current estimate): more than the couple of hours we aimed at.
+The ways to halve it all cost something we wanted to keep (3 seeds, 64x64 pixels, the baseline's full pretraining,
+the circling task), so the grid stays as it is and is resumable: ``--experiment`` / ``--env`` / ``--method`` pick
+a part, and a second call continues where the first stopped.
 """
 from __future__ import annotations
 
@@ -36,9 +44,9 @@ ENVS = {
 
 #: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64; the grid's
 #: own wall times on this 2-core machine): ``python -m poar_lite grid --list`` turns these into time estimates
-SECONDS_PER_STEP = {"ppo-pixels": 1 / 450, "ppo-gt": 1 / 3000, "decoupled": 1 / 800, "poar": 1 / 165}
+SECONDS_PER_STEP = {"ppo-pixels": 1 / 450, "ppo-gt": 1 / 3000, "decoupled": 1 / 1400, "poar": 1 / 165}
 #: the decoupled baseline's offline stage: 250 random episodes, 3000 SRL steps of 256 transitions
-DECOUPLED_PRETRAIN_SECONDS = 480
+DECOUPLED_PRETRAIN_SECONDS = 1000
 ARM_RENDER_SECONDS_PER_STEP = 1 / 800
 
 
