@@ -120,11 +120,14 @@ def table1(seeds=None) -> list[RunSpec]:
 
 
 def random_target(seeds=None) -> list[RunSpec]:
-    """Issue 4's bar: MobileRobot with a random target. Ground-truth PPO 300k; pixel PPO and POAR over the same
-    300k, the most this grid can afford for 3 seeds of POAR (~20 min each on one core); the bar allows 1M."""
+    """Issue 4's bar: MobileRobot with a random target. Ground-truth PPO 300k; pixel PPO and POAR (the original
+    decaying lr2 and a constant one, see ``schedule``) over the same 300k, the most this grid can afford for 3 seeds
+    of POAR (~20-30 min each on one core); the bar allows 1M."""
     seeds = seeds or DEFAULT_SEEDS
     return ([_spec("random_target", "MobileRobot", "ppo-gt", s, 300_000) for s in seeds]
-            + [_spec("random_target", "MobileRobot", m, s, 300_000) for m in ("ppo-pixels", "poar-split") for s in seeds])
+            + [_spec("random_target", "MobileRobot", m, s, 300_000) for m in ("ppo-pixels", "poar-split") for s in seeds]
+            + [_spec("random_target", "MobileRobot", "poar-split", s, 300_000, "poar-split_srl=constant",
+                     srl_schedule="constant") for s in seeds])
 
 
 ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)

@@ -142,6 +142,7 @@ def main(argv=None) -> int:
                         help=f"experiment to run (repeatable); default: {' '.join(EXPERIMENTS)}")
     parser.add_argument("--env", action="append", choices=list(ENVS), help="only runs on this env (repeatable)")
     parser.add_argument("--method", action="append", help="only runs of this method (repeatable)")
+    parser.add_argument("--label", action="append", help="only runs with this label, e.g. poar-split_srl=constant")
     parser.add_argument("--seeds", type=int, nargs="+", help="seeds (default: the experiment's, 0 1 2)")
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads per run")
@@ -158,6 +159,8 @@ def main(argv=None) -> int:
         specs = [spec for spec in specs if spec.env in args.env]
     if args.method:
         specs = [spec for spec in specs if spec.method in args.method]
+    if args.label:
+        specs = [spec for spec in specs if (spec.label or spec.method) in args.label]
     grid = Grid(out=Path(args.out), runs=Path(args.runs), threads=args.threads)
     if args.list:
         for spec in specs:
