@@ -141,6 +141,8 @@ def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | 
 
 
 TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined"]
+#: Table 1's methods and the variants that explain it: POAR with a constant lr2, with and without domain resemblance
+SUMMARY_LABELS = TABLE1_LABELS + ["poar-split_srl=constant", "poar-split_domain_srl=constant"]
 
 
 def main(argv=None) -> int:
@@ -152,7 +154,7 @@ def main(argv=None) -> int:
     runs = load_runs(args.root)
     print(f"{len(runs)} finished runs in {args.root}\n")
     for env in ("MobileRobot-fixed", "OmniRobotCircle"):
-        rows = table(runs, env, TABLE1_LABELS)
+        rows = table(runs, env, SUMMARY_LABELS)
         if rows:
             print(markdown(rows, f"{env}, {rows[0]['steps']:,} steps") + "\n")
     import matplotlib
@@ -166,7 +168,7 @@ def main(argv=None) -> int:
     if envs:
         fig, axes = plt.subplots(1, len(envs), figsize=(6 * len(envs), 3.8), squeeze=False)
         for ax, env in zip(axes[0], envs):
-            plot_curves(ax, runs, env, TABLE1_LABELS)
+            plot_curves(ax, runs, env, TABLE1_LABELS + ["poar-split_srl=constant"])
         fig.tight_layout()
         fig.savefig(figures / "table1_curves.png", dpi=90)
         print(f"figure: {figures / 'table1_curves.png'}")
