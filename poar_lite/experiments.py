@@ -18,10 +18,11 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
 ``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
 grid (longest first) and by ``grid --list`` to say how long what is left will take.
 
-What it costs, measured: with two runs side by side on this 2-core machine, a 100k-step POAR run takes ~10 min, pixel
-PPO ~4 min, the decoupled baseline ~18 min (16 of them its offline stage: 3000 SRL steps on 250 random episodes,
-the original's recipe, which we do not shorten: that would weaken the baseline). The default grid is 84 runs, about
-5 hours with ``--jobs 2`` (``grid --list`` prints the current estimate): more than the couple of hours we aimed at.
+What it costs, measured (the grid's wall times, 2026-12-14): with two runs side by side on this 2-core machine, a
+100k-step POAR run takes ~6 min (~9 min on the arm), pixel PPO ~2 min, the decoupled baseline ~18 min (16 of them
+its offline stage: 3000 SRL steps on 250 random episodes, the original's recipe, which we do not shorten: that would
+weaken the baseline). The default grid is 90 runs, about 4.7 hours with ``--jobs 2`` (``grid --list`` prints the
+current estimate): more than the couple of hours we aimed at.
 The ways to halve it all cost something we wanted to keep (3 seeds, 64x64 pixels, the baseline's full pretraining,
 the circling task), so the grid stays as it is and is resumable: ``--experiment`` / ``--env`` / ``--method`` pick
 a part, and a second call continues where the first stopped.
@@ -44,7 +45,7 @@ ENVS = {
 
 #: measured seconds per env step on one core with another run on the other core (torch 1 thread, 64x64; the grid's
 #: own wall times on this 2-core machine): ``python -m poar_lite grid --list`` turns these into time estimates
-SECONDS_PER_STEP = {"ppo-pixels": 1 / 450, "ppo-gt": 1 / 3000, "decoupled": 1 / 1400, "poar": 1 / 165}
+SECONDS_PER_STEP = {"ppo-pixels": 1 / 750, "ppo-gt": 1 / 9000, "decoupled": 1 / 1400, "poar": 1 / 280}
 #: the decoupled baseline's offline stage: 250 random episodes, 3000 SRL steps of 256 transitions
 DECOUPLED_PRETRAIN_SECONDS = 1000
 ARM_RENDER_SECONDS_PER_STEP = 1 / 800
@@ -185,13 +186,21 @@ def domain(seeds=None) -> list[RunSpec]:
                          srl_schedule="constant") for seed in seeds]
 
 
+DOMAIN_LAYOUT_3D = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:3"
+
+
 def arm(seeds=None) -> list[RunSpec]:
-    """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance."""
+    """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance,
+    each POAR both with the original decaying lr2 and with a constant one (``schedule``, ``domain``)."""
     seeds = seeds or DEFAULT_SEEDS
     runs = [_spec("arm", "ArmButton", m, s, 100_000) for m in ("ppo-pixels", "ppo-gt", "poar-split") for s in seeds]
-    return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain",
-                         layout="autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:3",
-                         demos="data/demos/ArmButton.npz") for s in seeds]
+    runs += [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain", layout=DOMAIN_LAYOUT_3D,
+                   demos="data/demos/ArmButton.npz") for s in seeds]
+    runs += [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_srl=constant", srl_schedule="constant")
+             for s in seeds]
+    return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain_srl=constant",
+                         layout=DOMAIN_LAYOUT_3D, demos="data/demos/ArmButton.npz", srl_schedule="constant")
+                   for s in seeds]
 
 
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
