@@ -186,21 +186,25 @@ def domain(seeds=None) -> list[RunSpec]:
                          srl_schedule="constant") for seed in seeds]
 
 
-DOMAIN_LAYOUT_3D = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 domain:1:3"
+DOMAIN_LAYOUT_3D = DOMAIN_LAYOUT_2D.replace("domain:1:2", "domain:1:3")
+#: the arm's POAR variants: label -> config overrides (the original schedule and a constant lr2, each with and without
+#: the 3-D domain prior)
+ARM_POAR_VARIANTS = {
+    "poar-split": {},
+    "poar-split_domain": {"layout": DOMAIN_LAYOUT_3D, "demos": "data/demos/ArmButton.npz"},
+    "poar-split_srl=constant": {"srl_schedule": "constant"},
+    "poar-split_domain_srl=constant": {"layout": DOMAIN_LAYOUT_3D, "demos": "data/demos/ArmButton.npz",
+                                       "srl_schedule": "constant"},
+}
 
 
 def arm(seeds=None) -> list[RunSpec]:
     """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance,
     each POAR both with the original decaying lr2 and with a constant one (``schedule``, ``domain``)."""
     seeds = seeds or DEFAULT_SEEDS
-    runs = [_spec("arm", "ArmButton", m, s, 100_000) for m in ("ppo-pixels", "ppo-gt", "poar-split") for s in seeds]
-    runs += [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain", layout=DOMAIN_LAYOUT_3D,
-                   demos="data/demos/ArmButton.npz") for s in seeds]
-    runs += [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_srl=constant", srl_schedule="constant")
-             for s in seeds]
-    return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, "poar-split_domain_srl=constant",
-                         layout=DOMAIN_LAYOUT_3D, demos="data/demos/ArmButton.npz", srl_schedule="constant")
-                   for s in seeds]
+    runs = [_spec("arm", "ArmButton", m, s, 100_000) for m in ("ppo-pixels", "ppo-gt") for s in seeds]
+    return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, label if label != "poar-split" else "", **config)
+                   for label, config in ARM_POAR_VARIANTS.items() for s in seeds]
 
 
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
