@@ -7,7 +7,9 @@
 * ``train``: train one method on one env into a run folder (metrics.csv, learning_curve.png, checkpoint.pt,
   summary.json); the same command resumes a run that was cut off;
 * ``grid``: the paper's experiments, many runs in parallel, results into ``data/results/`` (``grid.py``);
-* ``results``: tables and figures from ``data/results/`` (``results.py``).
+* ``results``: tables and figures from ``data/results/`` (``results.py``);
+* ``evaluate``: what a trained run does: greedy and sampled returns, dithering, a linear probe of its states
+  (``evaluation.py``).
 """
 from __future__ import annotations
 
@@ -91,14 +93,17 @@ def main(argv=None) -> int:
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
 
-    # these two have their own argument parsers (python -m poar_lite grid --help)
+    # these have their own argument parsers (python -m poar_lite grid --help)
     commands.add_parser("grid", help="run the experiments' grid into data/results", add_help=False)
     commands.add_parser("results", help="tables and figures from data/results", add_help=False)
+    commands.add_parser("evaluate", help="greedy and sampled returns, dithering, state probe of trained runs",
+                        add_help=False)
+    own_parsers = {"grid": "grid", "results": "results", "evaluate": "evaluation"}  # command -> module
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv and argv[0] in ("grid", "results"):
+    if argv and argv[0] in own_parsers:
         from importlib import import_module
 
-        return import_module(f".{argv[0]}", __package__).main(argv[1:])
+        return import_module(f".{own_parsers[argv[0]]}", __package__).main(argv[1:]) or 0
     args = parser.parse_args(argv)
     args.func(args)
     return 0

@@ -10,17 +10,56 @@ from typing import Sequence
 
 import gymnasium as gym
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from .encoder import RELU_GAIN, PixelEncoder, is_pixel_space, make_mlp, masked_mean, orthogonal_init, scale_pixels
 
 
+class ConvTranspose2dAsConv(nn.ConvTranspose2d):
+    """``nn.ConvTranspose2d`` (same parameters, same output) computed as an ordinary convolution and a pixel shuffle.
+
+    Why: on the CPU PyTorch sends transposed convolutions to a slow fallback instead of oneDNN; the decoder's 8/4 layer
+    alone took ~15% of a POAR step. An ordinary convolution of the same size runs several times faster.
+
+    How, along one axis: with stride s and kernel k = K s, output pixel q s + r (phase r < s) collects
+    ``x[q - m] * w[m s + r]`` for m < K. That is a K-wide convolution of x (zero-padded by K - 1 on both sides) with one
+    output channel per (channel, phase) and the kernel flipped in m; ``pixel_shuffle`` then interleaves the s phases.
+    ``output_padding`` rows receive no kernel term, only the bias, as in PyTorch's layer. Needs k divisible by s, the
+    same stride on both axes, no padding, dilation or groups (the decoder's layers: 3/1, 4/2, 8/4).
+    """
+
+    def __init__(self, in_channels: int, out_channels: int, kernel_size: int, stride: int = 1, output_padding=0):
+        super().__init__(in_channels, out_channels, kernel_size, stride, output_padding=output_padding)
+        (kh, kw), (sh, sw) = self.kernel_size, self.stride
+        if sh != sw or kh % sh or kw % sw:
+            raise ValueError(f"ConvTranspose2dAsConv needs one stride for both axes dividing the kernel; got "
+                             f"kernel_size={self.kernel_size}, stride={self.stride}")
+
+    def forward(self, x: torch.Tensor, output_size=None) -> torch.Tensor:
+        """``(B, C_in, H, W)`` -> ``(B, C_out, (H - 1) s + k_h + op_h, (W - 1) s + k_w + op_w)``."""
+        if output_size is not None:
+            raise ValueError("ConvTranspose2dAsConv does not take output_size; set output_padding instead")
+        c_in, c_out, kh, kw = self.weight.shape
+        s = self.stride[0]
+        taps_h, taps_w = kh // s, kw // s
+        kernel = (self.weight.view(c_in, c_out, taps_h, s, taps_w, s).flip(2, 4)  # (c_in, c_out, m_h, r_h, m_w, r_w)
+                  .permute(1, 3, 5, 0, 2, 4).reshape(c_out * s * s, c_in, taps_h, taps_w))
+        phases = F.conv2d(x.contiguous(memory_format=torch.channels_last), kernel, padding=(taps_h - 1, taps_w - 1))
+        y = F.pixel_shuffle(phases, s) if s > 1 else phases
+        pad_h, pad_w = self.output_padding
+        if pad_h or pad_w:
+            y = F.pad(y, (0, pad_w, 0, pad_h))
+        return y + self.bias.view(1, -1, 1, 1)
+
+
 class PixelDecoder(nn.Module):
     """psi for pictures: ``(B, state_dim)`` -> ``(B, H, W, 3)`` float in [-1, 1].
 
-    Mirrors ``PixelEncoder``: linear up to its last feature map, then transposed convs 3/1, 4/2, 8/4. The transposed
-    convs lose the remainders the strided convs dropped, so ``output_padding`` puts them back and the output has
-    exactly ``obs_shape`` for any size the encoder accepts.
+    Mirrors ``PixelEncoder``: linear up to its last feature map, then transposed convs 3/1, 4/2, 8/4 (computed as
+    ordinary convolutions, ``ConvTranspose2dAsConv``, for speed). The transposed convs lose the remainders the strided
+    convs dropped, so ``output_padding`` puts them back and the output has exactly ``obs_shape`` for any size the
+    encoder accepts.
     """
 
     def __init__(self, state_dim: int, obs_shape: Sequence[int] = (64, 64, 3)):
@@ -36,9 +75,9 @@ class PixelDecoder(nn.Module):
         self.linear = nn.Linear(self.state_dim, int(torch.Size(self.feature_shape).numel()))
         self.deconvs = nn.Sequential(
             nn.ReLU(),
-            nn.ConvTranspose2d(64, 64, kernel_size=3, stride=1), nn.ReLU(),
-            nn.ConvTranspose2d(64, 32, kernel_size=4, stride=2, output_padding=pad2), nn.ReLU(),
-            nn.ConvTranspose2d(32, 3, kernel_size=8, stride=4, output_padding=pad1),
+            ConvTranspose2dAsConv(64, 64, kernel_size=3, stride=1), nn.ReLU(),
+            ConvTranspose2dAsConv(64, 32, kernel_size=4, stride=2, output_padding=pad2), nn.ReLU(),
+            ConvTranspose2dAsConv(32, 3, kernel_size=8, stride=4, output_padding=pad1),
             nn.Tanh(),
         )
         orthogonal_init(self, RELU_GAIN)  # the same reason as the encoder's

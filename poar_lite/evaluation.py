@@ -1,0 +1,144 @@
+"""What a trained run does: greedy and sampled episodes, how often the policy dithers, what its states hold.
+
+``python -m poar_lite evaluate runs/grid/OmniRobotCircle/ppo-gt/seed0`` (a run folder or a ``checkpoint.pt``) prints
+
+* the return of greedy (arg-max) and of sampled episodes: training curves are made of sampled actions, the grid's
+  summaries of greedy ones, and the two can differ a lot;
+* the *dither share*: the fraction of steps t whose action repeats the one of t - 2 but not the one of t - 1
+  (A B A). A policy that alternates two moves all episode scores ~1, a policy that keeps a heading ~0;
+* for pixel runs, how well the learned states s = phi(o) hold each ground-truth coordinate: a linear probe (ridge
+  regression from all of s) fitted on half the sampled episodes and scored (R^2) on the other half. 1 means the coordinate can be
+  read off s linearly, 0 means s says nothing about it (linearly). With a random target this separates "the states
+  do not see the target" from "the policy does not use it".
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from .decoupled import Decoupled
+from .poar import POAR
+from .ppo import PPO
+from .state_graph import encode
+
+LEARNERS = {cls.algorithm: cls for cls in (PPO, POAR, Decoupled)}
+
+
+def load_run(path: str | Path):
+    """The learner saved in ``path`` (a checkpoint file, or a run folder holding ``checkpoint.pt``), whatever its
+    class. Like ``load``, reads tensors only (no pickles)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoint.pt"
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist")
+    algorithm = torch.load(path, map_location="cpu", weights_only=True).get("algorithm")
+    if algorithm not in LEARNERS:
+        raise ValueError(f"{path}: algorithm {algorithm!r} is not one of {list(LEARNERS)}")
+    return LEARNERS[algorithm].load(path)
+
+
+def dither_share(actions) -> float:
+    """Fraction of steps t >= 2 with ``a_t == a_{t-2} != a_{t-1}``; ``actions`` ``(T,)`` ints, NaN if T < 3."""
+    a = np.asarray(actions)
+    if a.ndim != 1:
+        raise ValueError(f"actions must be one episode's (T,) sequence, got shape {a.shape}")
+    if len(a) < 3:
+        return float("nan")
+    return float(np.mean((a[2:] == a[:-2]) & (a[2:] != a[1:-1])))
+
+
+def linear_probe_r2(train_states, train_truth, test_states, test_truth, ridge: float = 10.0) -> np.ndarray:
+    """Held-out R^2 of a ridge regression from states ``(N, D)`` to ground truth ``(N, G)``, fitted on the train
+    rows and scored on the test rows; ``(G,)``, 0 for a coordinate constant in the test rows.
+
+    The states are standardised with the train rows' mean and spread, then ``ridge`` penalises the squared weights
+    (not the intercept). Without it a 230-dim state fitted on a few thousand correlated frames overfits: on a POAR
+    run's states, held-out R^2 of the robot's x went 0.53 (plain least squares) -> 0.91 (ridge 1-100)."""
+    train_states, test_states = np.asarray(train_states, np.float64), np.asarray(test_states, np.float64)
+    mean, spread = train_states.mean(0), train_states.std(0) + 1e-8
+    design = lambda s: np.hstack([(s - mean) / spread, np.ones((len(s), 1))])  # noqa: E731
+    x = design(train_states)
+    penalty = ridge * np.diag(np.r_[np.ones(x.shape[1] - 1), 0.0])
+    weights = np.linalg.solve(x.T @ x + penalty, x.T @ np.asarray(train_truth, np.float64))
+    truth = np.asarray(test_truth, np.float64)
+    residual = ((design(test_states) @ weights - truth) ** 2).sum(0)
+    total = ((truth - truth.mean(0)) ** 2).sum(0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, 1.0 - residual / total, 0.0)
+
+
+def play(model, n_episodes: int = 10, deterministic: bool = True, seed: int = 1_000_000) -> dict:
+    """Run ``n_episodes`` on a fresh env (resets seeded ``seed + i``, sampling seeded ``seed``). Returns a dict:
+    ``returns`` ``(n,)``, ``dither`` ``(n,)``, ``actions`` (one ``(T,)`` array per episode), ``obs`` ``(steps, ...)``
+    uint8, ``ground_truth`` ``(steps, G)`` and ``episode`` ``(steps,)`` (which episode each frame is from)."""
+    env = gym.make(model.env_id, **model.config.env_kwargs)
+    returns, actions, frames, truth, episode = np.zeros(n_episodes), [], [], [], []
+    with torch.random.fork_rng():
+        torch.manual_seed(seed)
+        for i in range(n_episodes):
+            obs, info = env.reset(seed=seed + i)
+            taken, done = [], False
+            while not done:
+                frames.append(obs)
+                truth.append(info["ground_truth"])
+                episode.append(i)
+                action, _ = model.predict(obs, deterministic)
+                obs, reward, terminated, truncated, info = env.step(action)
+                returns[i] += reward
+                taken.append(action)
+                done = terminated or truncated
+            actions.append(np.asarray(taken))
+    names = tuple(getattr(env.unwrapped, "ground_truth_names", ()))
+    env.close()
+    return {"names": names, "returns": returns, "dither": np.array([dither_share(a) for a in actions]), "actions": actions,
+            "obs": np.stack(frames), "ground_truth": np.stack(truth), "episode": np.asarray(episode)}
+
+
+def state_probe(model, played: dict) -> dict[str, float] | None:
+    """Held-out linear-probe R^2 of every ground-truth coordinate from the model's states on ``play``'s frames
+    (fit on even episodes, score on odd ones); None for ground-truth runs (their input *is* the ground truth)."""
+    if not model.pixels:
+        return None
+    states = encode(model, torch.as_tensor(played["obs"]))
+    even = played["episode"] % 2 == 0
+    if even.all() or not even.any():
+        raise ValueError("the probe needs at least two episodes (it fits on even ones, scores on odd ones)")
+    r2 = linear_probe_r2(states[even], played["ground_truth"][even], states[~even], played["ground_truth"][~even])
+    names = played["names"] or [f"g{i}" for i in range(len(r2))]
+    return dict(zip(names, r2.tolist()))
+
+
+def report(path: str | Path, n_episodes: int = 10, seed: int = 1_000_000) -> str:
+    """The text ``python -m poar_lite evaluate`` prints for one run."""
+    model = load_run(path)
+    lines = [f"{path}: {model.algorithm} on {model.env_id}, trained {model.global_step} steps"]
+    played = {}
+    for mode, deterministic in (("greedy", True), ("sampled", False)):
+        played[mode] = play(model, n_episodes, deterministic, seed)
+        r, d = played[mode]["returns"], played[mode]["dither"]
+        counts = np.bincount(np.concatenate(played[mode]["actions"]), minlength=model.envs.single_action_space.n)
+        lines.append(f"  {mode:8s} return {r.mean():8.1f} +- {r.std():6.1f}   dither share {np.nanmean(d):.2f}   "
+                     f"action shares {np.round(counts / counts.sum(), 2).tolist()}")
+    probe = state_probe(model, played["sampled"])
+    if probe is not None:
+        lines.append("  linear probe R^2 of s (sampled episodes, held out): "
+                     + ", ".join(f"{name} {value:.2f}" for name, value in probe.items()))
+    return "\n".join(lines)
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m poar_lite evaluate", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="run folders or checkpoint files")
+    parser.add_argument("--episodes", type=int, default=10, help="episodes per mode (greedy, sampled)")
+    parser.add_argument("--seed", type=int, default=1_000_000, help="first reset seed (the grid evaluates from here)")
+    args = parser.parse_args(argv)
+    if args.episodes < 2:
+        parser.error(f"--episodes must be >= 2 (the state probe fits on half of them), got {args.episodes}")
+    for path in args.runs:
+        print(report(path, args.episodes, args.seed), flush=True)
