@@ -7,13 +7,17 @@
 * the *dither share*: the fraction of steps t whose action repeats the one of t - 2 but not the one of t - 1
   (A B A). A policy that alternates two moves all episode scores ~1, a policy that keeps a heading ~0;
 * for pixel runs, how well the learned states s = phi(o) hold each ground-truth coordinate: a linear probe (ridge
-  regression from all of s) fitted on half the sampled episodes and scored (R^2) on the other half. 1 means the coordinate can be
-  read off s linearly, 0 means s says nothing about it (linearly). With a random target this separates "the states
-  do not see the target" from "the policy does not use it".
+  regression from all of s) fitted on half of ``--probe-episodes`` sampled episodes and scored (R^2) on the rest. 1 means the coordinate can be
+  read off s linearly, 0 means s says nothing about it (linearly);
+* for pixel runs on an env with a scripted expert, whether s holds what the *decision* needs: a small MLP fitted on
+  the same frames to the expert's action (computed from each frame's ground truth), scored on held-out episodes,
+  next to the same probe fed the true coordinates and to always answering the commonest action. With a random
+  target this separates "the states do not hold the task" from "RL has not found how to use them".
 """
 from __future__ import annotations
 
 import argparse
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -113,21 +117,69 @@ def state_probe(model, played: dict) -> dict[str, float] | None:
     return dict(zip(names, r2.tolist()))
 
 
-def report(path: str | Path, n_episodes: int = 10, seed: int = 1_000_000) -> str:
-    """The text ``python -m poar_lite evaluate`` prints for one run."""
+def expert_action_probe(model, played: dict, seed: int = 0, untrained=None) -> dict[str, float] | None:
+    """Held-out accuracy of an MLP (one hidden layer of 64) predicting the scripted expert's action at each of
+    ``play``'s frames: from the model's states, from the true coordinates (what a perfect state allows), of always
+    answering the commonest action, and (if ``untrained`` is a fresh model of the same kind) from the states of an
+    encoder that has not learned anything. None for ground-truth runs and envs without an expert."""
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPClassifier
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    from .envs.experts import get_expert
+
+    if not model.pixels:
+        return None
+    try:
+        expert = get_expert(gym.spec(model.env_id).id)
+    except ValueError:
+        return None
+    truth = played["ground_truth"]
+    labels = np.array([expert(g) for g in truth])
+    even = played["episode"] % 2 == 0
+    if even.all() or not even.any():
+        raise ValueError("the probe needs at least two episodes (it fits on even ones, scores on odd ones)")
+
+    def accuracy(inputs) -> float:
+        probe = make_pipeline(StandardScaler(), MLPClassifier((64,), max_iter=500, random_state=seed))
+        with warnings.catch_warnings():  # not converged to the last digit within 500 epochs: fine for a probe
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            return float(probe.fit(inputs[even], labels[even]).score(inputs[~even], labels[~even]))
+
+    frames = torch.as_tensor(played["obs"])
+    commonest = np.bincount(labels[even]).argmax()
+    out = {"states": accuracy(encode(model, frames)), "ground_truth": accuracy(truth),
+           "commonest": float(np.mean(labels[~even] == commonest))}
+    if untrained is not None:
+        out["untrained"] = accuracy(encode(untrained, frames))
+    return out
+
+
+def report(path: str | Path, n_episodes: int = 10, probe_episodes: int = 40, seed: int = 1_000_000) -> str:
+    """The text ``python -m poar_lite evaluate`` prints for one run: returns over ``n_episodes`` greedy and sampled
+    episodes, then the probes on ``probe_episodes`` further sampled episodes (each target position is one episode's,
+    so the probes need a few dozen to generalise across targets)."""
     model = load_run(path)
     lines = [f"{path}: {model.algorithm} on {model.env_id}, trained {model.global_step} steps"]
-    played = {}
     for mode, deterministic in (("greedy", True), ("sampled", False)):
-        played[mode] = play(model, n_episodes, deterministic, seed)
-        r, d = played[mode]["returns"], played[mode]["dither"]
-        counts = np.bincount(np.concatenate(played[mode]["actions"]), minlength=model.envs.single_action_space.n)
+        played = play(model, n_episodes, deterministic, seed)
+        r, d = played["returns"], played["dither"]
+        counts = np.bincount(np.concatenate(played["actions"]), minlength=model.envs.single_action_space.n)
         lines.append(f"  {mode:8s} return {r.mean():8.1f} +- {r.std():6.1f}   dither share {np.nanmean(d):.2f}   "
                      f"action shares {np.round(counts / counts.sum(), 2).tolist()}")
-    probe = state_probe(model, played["sampled"])
-    if probe is not None:
-        lines.append("  linear probe R^2 of s (sampled episodes, held out): "
-                     + ", ".join(f"{name} {value:.2f}" for name, value in probe.items()))
+    if not model.pixels:
+        return "\n".join(lines)
+    played = play(model, probe_episodes, deterministic=False, seed=seed + 10_000)
+    probe = state_probe(model, played)
+    lines.append(f"  linear probe R^2 of s ({probe_episodes} sampled episodes, half held out): "
+                 + ", ".join(f"{name} {value:.2f}" for name, value in probe.items()))
+    untrained = type(model)(model.env_id, model.config)  # same architecture and seed, no training
+    actions = expert_action_probe(model, played, untrained=untrained)
+    if actions is not None:
+        lines.append(f"  expert's action from s (MLP probe, held out): {actions['states']:.2f}   from an untrained "
+                     f"encoder's s {actions['untrained']:.2f}   from the true coordinates {actions['ground_truth']:.2f}"
+                     f"   always the commonest {actions['commonest']:.2f}")
     return "\n".join(lines)
 
 
@@ -136,9 +188,12 @@ def main(argv=None) -> None:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", help="run folders or checkpoint files")
     parser.add_argument("--episodes", type=int, default=10, help="episodes per mode (greedy, sampled)")
+    parser.add_argument("--probe-episodes", type=int, default=40, help="sampled episodes the probes use")
     parser.add_argument("--seed", type=int, default=1_000_000, help="first reset seed (the grid evaluates from here)")
     args = parser.parse_args(argv)
-    if args.episodes < 2:
-        parser.error(f"--episodes must be >= 2 (the state probe fits on half of them), got {args.episodes}")
+    if args.episodes < 1:
+        parser.error(f"--episodes must be >= 1, got {args.episodes}")
+    if args.probe_episodes < 2:
+        parser.error(f"--probe-episodes must be >= 2 (the probes fit on half of them), got {args.probe_episodes}")
     for path in args.runs:
-        print(report(path, args.episodes, args.seed), flush=True)
+        print(report(path, args.episodes, args.probe_episodes, args.seed), flush=True)

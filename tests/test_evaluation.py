@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from poar_lite.__main__ import main
-from poar_lite.evaluation import dither_share, linear_probe_r2, load_run, play
+from poar_lite.evaluation import dither_share, expert_action_probe, linear_probe_r2, load_run, play
 from poar_lite.poar import POAR, POARConfig
 from poar_lite.ppo import PPO, PPOConfig
 
@@ -48,9 +48,19 @@ def test_play_and_evaluate_report_on_a_saved_pixel_run(tmp_path, capsys):
     assert played["obs"].shape == (steps, 36, 36, 3) and played["ground_truth"].shape == (steps, 4)
     assert played["names"][:2] == ("robot_x", "robot_y")
     np.testing.assert_array_equal(played["returns"], play(loaded, 2, True, seed=5)["returns"])  # seeded
-    assert main(["evaluate", str(tmp_path), "--episodes", "2"]) == 0
+    assert main(["evaluate", str(tmp_path), "--episodes", "1", "--probe-episodes", "2"]) == 0
     out = capsys.readouterr().out
-    assert "greedy" in out and "sampled" in out and "target_x" in out
+    assert "greedy" in out and "sampled" in out and "target_x" in out and "expert's action" in out
+
+
+def test_expert_action_probe_scores_the_true_coordinates_near_perfectly(tmp_path):
+    model = POAR(ENV, POARConfig(**SMALL, srl_window=4, layout="autoencoder:1:8 reward:1:-1 inverse:1:4 forward:1:4"))
+    played = play(model, n_episodes=24, deterministic=False, seed=3)  # an untrained model wanders: varied frames
+    probe = expert_action_probe(model, played)
+    assert set(probe) == {"states", "ground_truth", "commonest"}
+    assert probe["ground_truth"] > 0.8  # the expert's action is a function of the coordinates
+    assert probe["ground_truth"] > probe["commonest"] + 0.3
+    assert expert_action_probe(PPO(ENV, PPOConfig(**dict(SMALL, env_kwargs={"obs_mode": "state"}))), played) is None
 
 
 def test_load_run_picks_the_class_and_refuses_what_is_missing(tmp_path):
