@@ -1,9 +1,10 @@
 """Training speed: own PPO against Stable-Baselines3 PPO (same CNN, same hyperparameters, same env), and POAR.
 
-Run: ``python -m poar_lite.bench_rl [--steps 16384] [--env poar_lite/MobileRobot-v0]`` (needs
+Run: ``python -m poar_lite.bench_rl [--steps 16384] [--repeats 3] [--env poar_lite/MobileRobot-v0]`` (needs
 ``pip install stable-baselines3``; without it the SB3 row is skipped). Every learner first trains one rollout to
-warm up, then is timed over ``--steps`` environment steps; the ratios are computed within this one run, on the
-same machine. A benchmark, not a test.
+warm up, then is timed over ``--steps`` environment steps; the learners take turns, ``--repeats`` rounds, and the
+ratios are computed within each round and reported as the median (a shared 2-core machine drifts by 10-30% between
+minutes, more than the differences measured). A benchmark, not a test.
 
 Same network: SB3's ``NatureCNN`` (32 8x8/4, 64 4x4/2, 64 3x3/1, linear to 256) with one hidden layer of 64 in each
 head, as our PixelEncoder (state_dim 256) with ``head_hidden=(64,)``. Same settings: 8 envs x 128 steps, 4 epochs of
@@ -13,6 +14,8 @@ from __future__ import annotations
 
 import argparse
 import time
+
+import numpy as np
 
 from .poar import POAR, POARConfig
 from .ppo import PPO, PPOConfig
@@ -47,18 +50,26 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="poar_lite/MobileRobot-v0")
     parser.add_argument("--steps", type=int, default=16384)
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="rounds of (PPO, POAR, SB3), interleaved so that a slow spell of the machine hits all")
     args = parser.parse_args(argv)
-    ppo = _time_ours(PPO, PPOConfig(), args.env, args.steps)
-    poar = _time_ours(POAR, POARConfig(), args.env, args.steps)
-    sb3 = _time_sb3(args.env, args.steps)
-    print(f"{'learner':34s} steps/s")
-    print(f"{'poar_lite PPO (pixels)':34s} {ppo:8.0f}")
-    if sb3 is not None:
-        print(f"{'Stable-Baselines3 PPO (pixels)':34s} {sb3:8.0f}")
-    print(f"{'poar_lite POAR (default layout)':34s} {poar:8.0f}")
-    if sb3 is not None:
-        print(f"own PPO / SB3 PPO = {ppo / sb3:.2f}")
-    print(f"POAR / own PPO   = {poar / ppo:.2f}")
+    rounds = []
+    for _ in range(args.repeats):
+        rounds.append({"ppo": _time_ours(PPO, PPOConfig(), args.env, args.steps),
+                       "poar": _time_ours(POAR, POARConfig(), args.env, args.steps),
+                       "sb3": _time_sb3(args.env, args.steps)})
+    names = {"ppo": "poar_lite PPO (pixels)", "sb3": "Stable-Baselines3 PPO (pixels)",
+             "poar": "poar_lite POAR (default layout)"}
+    print(f"{'learner':34s} steps/s (median of {args.repeats}; each round)")
+    for key, name in names.items():
+        values = [r[key] for r in rounds if r[key] is not None]
+        if values:
+            print(f"{name:34s} {np.median(values):8.0f}   {', '.join(f'{v:.0f}' for v in values)}")
+    ratios = {"own PPO / SB3 PPO": ("ppo", "sb3"), "POAR / own PPO": ("poar", "ppo")}
+    for label, (top, bottom) in ratios.items():
+        values = [r[top] / r[bottom] for r in rounds if r[top] is not None and r[bottom] is not None]
+        if values:  # ratio within each round, then the median: both sides of a ratio ran minutes apart at most
+            print(f"{label:17s} = {np.median(values):.2f}   ({', '.join(f'{v:.2f}' for v in values)})")
 
 
 if __name__ == "__main__":
