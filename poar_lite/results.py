@@ -153,10 +153,12 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     runs = load_runs(args.root)
     print(f"{len(runs)} finished runs in {args.root}\n")
-    for env in ("MobileRobot-fixed", "OmniRobotCircle"):
+    names = {"MobileRobot-fixed": "MobileRobot-fixed", "OmniRobotCircle": "OmniRobotCircle",
+             "MobileRobot": "MobileRobot, random target"}
+    for env, name in names.items():
         rows = table(runs, env, SUMMARY_LABELS)
         if rows:
-            print(markdown(rows, f"{env}, {rows[0]['steps']:,} steps") + "\n")
+            print(markdown(rows, f"{name}, {rows[0]['steps']:,} steps") + "\n")
     import matplotlib
 
     matplotlib.use("Agg")
