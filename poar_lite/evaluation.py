@@ -7,8 +7,8 @@
 * the *dither share*: the fraction of steps t whose action repeats the one of t - 2 but not the one of t - 1
   (A B A). A policy that alternates two moves all episode scores ~1, a policy that keeps a heading ~0;
 * for pixel runs, how well the learned states s = phi(o) hold each ground-truth coordinate: a linear probe (ridge
-  regression from all of s) fitted on half of ``--probe-episodes`` sampled episodes and scored (R^2) on the rest. 1 means the coordinate can be
-  read off s linearly, 0 means s says nothing about it (linearly);
+  regression from all of s) fitted on half of ``--probe-episodes`` sampled episodes and scored (R^2) on the rest.
+  1 means the coordinate can be read off s linearly, 0 means s says nothing about it (linearly);
 * for pixel runs on an env with a scripted expert, whether s holds what the *decision* needs: a small MLP fitted on
   the same frames to the expert's action (computed from each frame's ground truth), scored on held-out episodes,
   next to the same probe fed the true coordinates and to always answering the commonest action. With a random
@@ -99,8 +99,17 @@ def play(model, n_episodes: int = 10, deterministic: bool = True, seed: int = 1_
             actions.append(np.asarray(taken))
     names = tuple(getattr(env.unwrapped, "ground_truth_names", ()))
     env.close()
-    return {"names": names, "returns": returns, "dither": np.array([dither_share(a) for a in actions]), "actions": actions,
-            "obs": np.stack(frames), "ground_truth": np.stack(truth), "episode": np.asarray(episode)}
+    return {"names": names, "returns": returns, "dither": np.array([dither_share(a) for a in actions]),
+            "actions": actions, "obs": np.stack(frames), "ground_truth": np.stack(truth),
+            "episode": np.asarray(episode)}
+
+
+def _fit_rows(played: dict) -> np.ndarray:
+    """The probes' split: frames of even episodes fit, frames of odd ones score (a target is one episode's)."""
+    even = played["episode"] % 2 == 0
+    if even.all() or not even.any():
+        raise ValueError("the probes need at least two episodes (they fit on even ones, score on odd ones)")
+    return even
 
 
 def state_probe(model, played: dict) -> dict[str, float] | None:
@@ -108,10 +117,7 @@ def state_probe(model, played: dict) -> dict[str, float] | None:
     (fit on even episodes, score on odd ones); None for ground-truth runs (their input *is* the ground truth)."""
     if not model.pixels:
         return None
-    states = encode(model, torch.as_tensor(played["obs"]))
-    even = played["episode"] % 2 == 0
-    if even.all() or not even.any():
-        raise ValueError("the probe needs at least two episodes (it fits on even ones, scores on odd ones)")
+    states, even = encode(model, torch.as_tensor(played["obs"])), _fit_rows(played)
     r2 = linear_probe_r2(states[even], played["ground_truth"][even], states[~even], played["ground_truth"][~even])
     names = played["names"] or [f"g{i}" for i in range(len(r2))]
     return dict(zip(names, r2.tolist()))
@@ -136,10 +142,7 @@ def expert_action_probe(model, played: dict, seed: int = 0, untrained=None) -> d
     except ValueError:
         return None
     truth = played["ground_truth"]
-    labels = np.array([expert(g) for g in truth])
-    even = played["episode"] % 2 == 0
-    if even.all() or not even.any():
-        raise ValueError("the probe needs at least two episodes (it fits on even ones, scores on odd ones)")
+    labels, even = np.array([expert(g) for g in truth]), _fit_rows(played)
 
     def accuracy(inputs) -> float:
         probe = make_pipeline(StandardScaler(), MLPClassifier((64,), max_iter=500, random_state=seed))
