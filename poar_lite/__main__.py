@@ -103,7 +103,7 @@ def main(argv=None) -> int:
     if argv and argv[0] in own_parsers:
         from importlib import import_module
 
-        return import_module(f".{own_parsers[argv[0]]}", __package__).main(argv[1:]) or 0
+        return import_module(f".{own_parsers[argv[0]]}", __package__).main(argv[1:])
     args = parser.parse_args(argv)
     args.func(args)
     return 0

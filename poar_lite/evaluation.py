@@ -28,22 +28,19 @@ from .decoupled import Decoupled
 from .poar import POAR
 from .ppo import PPO
 from .state_graph import encode
+from .training import checkpoint_path, read_checkpoint
 
 LEARNERS = {cls.algorithm: cls for cls in (PPO, POAR, Decoupled)}
 
 
 def load_run(path: str | Path):
     """The learner saved in ``path`` (a checkpoint file, or a run folder holding ``checkpoint.pt``), whatever its
-    class. Like ``load``, reads tensors only (no pickles)."""
-    path = Path(path)
-    if path.is_dir():
-        path = path / "checkpoint.pt"
-    if not path.is_file():
-        raise FileNotFoundError(f"checkpoint {path} does not exist")
-    algorithm = torch.load(path, map_location="cpu", weights_only=True).get("algorithm")
-    if algorithm not in LEARNERS:
-        raise ValueError(f"{path}: algorithm {algorithm!r} is not one of {list(LEARNERS)}")
-    return LEARNERS[algorithm].load(path)
+    class; read once, tensors only (no pickles)."""
+    path = checkpoint_path(path)
+    ckpt = read_checkpoint(path)
+    if ckpt["algorithm"] not in LEARNERS:
+        raise ValueError(f"{path}: algorithm {ckpt['algorithm']!r} is not one of {list(LEARNERS)}")
+    return LEARNERS[ckpt["algorithm"]]._from_checkpoint(ckpt, path)
 
 
 def dither_share(actions) -> float:
@@ -138,8 +135,8 @@ def expert_action_probe(model, played: dict, seed: int = 0, untrained=None) -> d
     if not model.pixels:
         return None
     try:
-        expert = get_expert(gym.spec(model.env_id).id)
-    except ValueError:
+        expert = get_expert(model.env_id)
+    except ValueError:  # an env without a scripted expert
         return None
     truth = played["ground_truth"]
     labels, even = np.array([expert(g) for g in truth]), _fit_rows(played)
@@ -186,7 +183,7 @@ def report(path: str | Path, n_episodes: int = 10, probe_episodes: int = 40, see
     return "\n".join(lines)
 
 
-def main(argv=None) -> None:
+def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m poar_lite evaluate", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", help="run folders or checkpoint files")
@@ -200,3 +197,4 @@ def main(argv=None) -> None:
         parser.error(f"--probe-episodes must be >= 2 (the probes fit on half of them), got {args.probe_episodes}")
     for path in args.runs:
         print(report(path, args.episodes, args.probe_episodes, args.seed), flush=True)
+    return 0

@@ -284,17 +284,12 @@ class Trainer:
 
     @classmethod
     def load(cls, path: str | Path, env=None, run_dir: str | Path | None = None):
-        """Rebuild a model from ``save``'s file (or a run folder's ``checkpoint.pt``) and restore its state."""
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"checkpoint {path} does not exist")
-        try:
-            ckpt = torch.load(path, map_location="cpu", weights_only=True)
-        except Exception as error:  # corrupted, truncated, or holding objects weights_only refuses
-            raise ValueError(f"{path} is not a readable poar_lite checkpoint ({type(error).__name__}: {error})") \
-                from None
-        if not isinstance(ckpt, dict) or ckpt.get("format") != CHECKPOINT_FORMAT:
-            raise ValueError(f"{path}: not a {CHECKPOINT_FORMAT} file (format={ckpt.get('format') if isinstance(ckpt, dict) else None!r})")
+        """Rebuild a model from ``save``'s file (or a run folder holding ``checkpoint.pt``) and restore its state."""
+        path = checkpoint_path(path)
+        return cls._from_checkpoint(read_checkpoint(path), path, env, run_dir)
+
+    @classmethod
+    def _from_checkpoint(cls, ckpt: dict, path: Path, env=None, run_dir=None):
         if ckpt["algorithm"] != cls.algorithm:
             raise ValueError(f"{path} holds a {ckpt['algorithm']!r} model; load it with that class, not {cls.__name__}")
         config = cls.config_class(**ckpt["config"])
@@ -326,3 +321,24 @@ class Trainer:
             obs, _ = self.envs.reset(seed=self.config.seed + self.update)
             self._next_obs = torch.as_tensor(obs)
             self._episode_return[:], self._episode_length[:] = 0.0, 0
+
+
+def checkpoint_path(path: str | Path) -> Path:
+    """``path`` itself, or ``path/checkpoint.pt`` for a run folder."""
+    path = Path(path)
+    return path / "checkpoint.pt" if path.is_dir() else path
+
+
+def read_checkpoint(path: str | Path) -> dict:
+    """A checkpoint file's contents, read as tensors and plain values only (``weights_only``: no pickles run)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist")
+    try:
+        ckpt = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # corrupted, truncated, or holding objects weights_only refuses
+        raise ValueError(f"{path} is not a readable poar_lite checkpoint ({type(error).__name__}: {error})") from None
+    if not isinstance(ckpt, dict) or ckpt.get("format") != CHECKPOINT_FORMAT:
+        found = ckpt.get("format") if isinstance(ckpt, dict) else None
+        raise ValueError(f"{path}: not a {CHECKPOINT_FORMAT} file (format={found!r})")
+    return ckpt

@@ -53,7 +53,7 @@ def test_play_and_evaluate_report_on_a_saved_pixel_run(tmp_path, capsys):
     assert "greedy" in out and "sampled" in out and "target_x" in out and "expert's action" in out
 
 
-def test_expert_action_probe_scores_the_true_coordinates_near_perfectly(tmp_path):
+def test_expert_action_probe_reads_the_expert_from_the_true_coordinates(tmp_path):
     model = POAR(ENV, POARConfig(**SMALL, srl_window=4, layout="autoencoder:1:8 reward:1:-1 inverse:1:4 forward:1:4"))
     played = play(model, n_episodes=24, deterministic=False, seed=3)  # an untrained model wanders: varied frames
     probe = expert_action_probe(model, played)
@@ -68,3 +68,6 @@ def test_load_run_picks_the_class_and_refuses_what_is_missing(tmp_path):
     assert type(load_run(path)) is PPO
     with pytest.raises(FileNotFoundError, match="checkpoint"):
         load_run(tmp_path / "nothing")
+    (tmp_path / "junk.pt").write_bytes(b"\x00" * 100)
+    with pytest.raises(ValueError, match="readable"):  # the same message as the learners' own load
+        load_run(tmp_path / "junk.pt")
