@@ -33,6 +33,8 @@ import json
 import shlex
 from dataclasses import dataclass, field
 
+from .methods import combined_layout
+
 MOBILE, CIRCLE, ARM = "poar_lite/MobileRobot-v0", "poar_lite/OmniRobotCircle-v0", "poar_lite/ArmButton-v0"
 
 #: folder name -> (Gymnasium id, env kwargs)
@@ -155,11 +157,18 @@ WEIGHT_SETTINGS = {
 
 
 def weights(seeds=None) -> list[RunSpec]:
-    """Paper Table 2 analogue: four weight settings in split mode on MobileRobot-fixed (60k steps), beside the
-    default a1r5i2f1 (alpha's 1e-3 runs; Table 1 has it split, combined and decoupled)."""
-    return [_spec("weights", "MobileRobot-fixed", "poar-split", seed, ABLATION_STEPS, f"poar-split_{name}_60k",
-                  layout=layout)
-            for name, layout in WEIGHT_SETTINGS.items() for seed in seeds or DEFAULT_SEEDS]
+    """Paper Table 2 analogue on MobileRobot-fixed (60k steps): four weight settings in split mode, beside the
+    default a1r5i2f1 (alpha's 1e-3 runs), and the same four plus the default in combined mode (the combined default
+    at 60k is trained here: Table 1's combined runs are 100k long, and the schedules depend on a run's length)."""
+    seeds = seeds or DEFAULT_SEEDS
+    split = [_spec("weights", "MobileRobot-fixed", "poar-split", seed, ABLATION_STEPS, f"poar-split_{name}_60k",
+                   layout=layout) for name, layout in WEIGHT_SETTINGS.items() for seed in seeds]
+    combined = [_spec("weights", "MobileRobot-fixed", "poar-combined", seed, ABLATION_STEPS,
+                      f"poar-combined_{name}_60k", layout=combined_layout(layout))
+                for name, layout in WEIGHT_SETTINGS.items() for seed in seeds]
+    combined += [_spec("weights", "MobileRobot-fixed", "poar-combined", seed, ABLATION_STEPS, "poar-combined_60k")
+                 for seed in seeds]
+    return split + combined
 
 
 def schedule(seeds=None) -> list[RunSpec]:

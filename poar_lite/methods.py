@@ -17,8 +17,14 @@ from .decoupled import Decoupled, DecoupledConfig
 from .poar import DEFAULT_LAYOUT, POAR, POARConfig
 from .ppo import PPO, PPOConfig
 
+
+def combined_layout(split_layout: str) -> str:
+    """The same priors and weights with every prior on the whole state: ``"inverse:1:20"`` -> ``"inverse:1"``."""
+    return " ".join(item.rsplit(":", 1)[0] for item in split_layout.split())
+
+
 #: the same priors and weights as the split default, every one on all 230 dims of s
-COMBINED_LAYOUT = " ".join(item.rsplit(":", 1)[0] for item in DEFAULT_LAYOUT.split())
+COMBINED_LAYOUT = combined_layout(DEFAULT_LAYOUT)
 COMBINED_STATE_DIM = 230
 
 #: name -> (class, config class, config overrides, env kwargs)
