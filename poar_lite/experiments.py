@@ -10,7 +10,8 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
   same budget. The paper trained for millions of steps; curves over 100k steps measure early sample efficiency,
   which is what policy regret rewards most anyway.
 * the alpha and weight ablations, 60k steps: the part of the 100k curves where the methods differ most; their
-  regret is set against pixel PPO's over the same first 60k steps.
+  regret is set against pixel PPO's over the same first 60k steps. The decoupled baseline's weight rows run 100k
+  steps (its offline stage costs the same whatever the RL budget) and sit beside Table 1's decoupled-split.
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
   300k; pixel PPO and POAR over the same 300k.
 * ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
@@ -157,9 +158,10 @@ WEIGHT_SETTINGS = {
 
 
 def weights(seeds=None) -> list[RunSpec]:
-    """Paper Table 2 analogue on MobileRobot-fixed (60k steps): four weight settings in split mode, beside the
-    default a1r5i2f1 (alpha's 1e-3 runs), and the same four plus the default in combined mode (the combined default
-    at 60k is trained here: Table 1's combined runs are 100k long, and the schedules depend on a run's length)."""
+    """Paper Table 2 analogue on MobileRobot-fixed: four weight settings in split mode (60k steps), beside the
+    default a1r5i2f1 (alpha's 1e-3 runs); the same four plus the default in combined mode (60k: the combined default
+    is trained here, since Table 1's combined runs are 100k long and the schedules depend on a run's length); and the
+    four with the decoupled baseline, split, over 100k steps beside Table 1's decoupled-split."""
     seeds = seeds or DEFAULT_SEEDS
     split = [_spec("weights", "MobileRobot-fixed", "poar-split", seed, ABLATION_STEPS, f"poar-split_{name}_60k",
                    layout=layout) for name, layout in WEIGHT_SETTINGS.items() for seed in seeds]
@@ -168,7 +170,11 @@ def weights(seeds=None) -> list[RunSpec]:
                 for name, layout in WEIGHT_SETTINGS.items() for seed in seeds]
     combined += [_spec("weights", "MobileRobot-fixed", "poar-combined", seed, ABLATION_STEPS, "poar-combined_60k")
                  for seed in seeds]
-    return split + combined
+    # the decoupled baseline's cost is its offline stage (~1000 s, whatever the RL budget), so its rows run the full
+    # 100k steps and sit beside Table 1's decoupled-split (the default weights) instead of a 60k default of their own
+    decoupled = [_spec("weights", "MobileRobot-fixed", "decoupled-split", seed, 100_000, f"decoupled-split_{name}",
+                       layout=layout) for name, layout in WEIGHT_SETTINGS.items() for seed in seeds]
+    return split + combined + decoupled
 
 
 def schedule(seeds=None) -> list[RunSpec]:
