@@ -7,6 +7,7 @@ import pytest
 
 from poar_lite.experiments import EXPERIMENTS, EXTRA_EXPERIMENTS, RunSpec
 from poar_lite.grid import Grid, main, run_grid
+from poar_lite.methods import method_config
 from poar_lite.results import load_runs, markdown, mean_curve, table
 
 TINY = (("checkpoint_every", 0), ("n_envs", 2), ("n_minibatches", 2), ("n_steps", 16))
@@ -28,6 +29,17 @@ def test_specs_are_keyed_by_what_they_train():
     # the grid's runs that two experiments ask for are one run: all keys of distinct specs differ
     distinct = set(every)
     assert len({spec.key for spec in distinct}) == len(distinct)
+
+
+def test_every_grid_config_is_valid():
+    """Each run's overrides make a config (layouts parse, fields exist) before hours are spent on the grid."""
+    every = {spec for make in {**EXPERIMENTS, **EXTRA_EXPERIMENTS}.values() for spec in make()}
+    for spec in every:
+        config = method_config(spec.method, **spec.overrides)
+        if spec.method.endswith("-combined"):
+            assert config.mode == "combined" and config.state_dim == 230, spec.key
+    combined = [spec for spec in EXPERIMENTS["weights"]() if spec.method == "poar-combined"]
+    assert {dict(spec.config).get("layout") for spec in combined} >= {"autoencoder:10 inverse:1 forward:1", None}
 
 
 def test_grid_trains_publishes_and_skips(tmp_path, capsys):
