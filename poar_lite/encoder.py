@@ -45,12 +45,12 @@ def masked_mean(values: torch.Tensor, mask: torch.Tensor | None) -> torch.Tensor
     return (kept * weights).sum() / weights.sum().clamp_min(1.0)
 
 
-def make_mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
-    """Linear -> ReLU -> ... -> Linear; no activation on the output. ``(B, in_dim) -> (B, out_dim)``."""
+def make_mlp(in_dim: int, hidden: Sequence[int], out_dim: int, activation: type[nn.Module] = nn.ReLU) -> nn.Sequential:
+    """Linear -> activation -> ... -> Linear; no activation on the output. ``(B, in_dim) -> (B, out_dim)``."""
     layers: list[nn.Module] = []
     width = in_dim
     for h in hidden:
-        layers += [nn.Linear(width, h), nn.ReLU()]
+        layers += [nn.Linear(width, h), activation()]
         width = h
     layers.append(nn.Linear(width, out_dim))
     return nn.Sequential(*layers)

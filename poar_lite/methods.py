@@ -4,7 +4,8 @@
 name                   what it is
 =====================  ==========================================================================
 ``ppo-pixels``         PPO end to end from pixels (the CNN learns from the RL loss only)
-``ppo-gt``             PPO on the ground-truth coordinates (``obs_mode="state"``): the upper reference
+``ppo-gt``             PPO on the ground-truth coordinates (``obs_mode="state"``, separate tanh MLPs for pi and V):
+                       the upper reference
 ``decoupled-split``    SRL pretrained on random frames, frozen, then PPO; split layout
 ``decoupled-combined`` the same with every prior on the whole state
 ``poar-split``         POAR: PPO and the priors trained together online; split layout
@@ -30,7 +31,7 @@ COMBINED_STATE_DIM = 230
 #: name -> (class, config class, config overrides, env kwargs)
 METHODS = {
     "ppo-pixels": (PPO, PPOConfig, {}, {}),
-    "ppo-gt": (PPO, PPOConfig, {"state_dim": 64}, {"obs_mode": "state"}),
+    "ppo-gt": (PPO, PPOConfig, {}, {"obs_mode": "state"}),
     "decoupled-split": (Decoupled, DecoupledConfig, {"mode": "split"}, {}),
     "decoupled-combined": (Decoupled, DecoupledConfig,
                            {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),

@@ -8,8 +8,10 @@ One iteration of ``learn``:
 3. **update**: ``n_epochs`` passes over the rollout in ``n_minibatches`` minibatches, minimising the clipped policy
    loss, the (clipped) value loss and minus the entropy bonus, with the gradient norm clipped.
 
-The network is an encoder phi (a CNN for pixels, an MLP for vectors; ``encoder.py``) giving a state s, and two small
-heads on s: the policy pi(a|s) and the value V(s). POAR (``poar.py``) reuses all of this and adds the SRL priors.
+The network, from pixels, is an encoder phi (a CNN, ``encoder.py``) giving a state s, and two small heads on s: the
+policy pi(a|s) and the value V(s). POAR (``poar.py``) reuses all of this and adds the SRL priors. From vectors (the
+ground-truth baseline, CartPole) it is by default the standard layout of a vector PPO instead: two separate tanh MLPs
+on the observation (``vector_net``).
 
 Gymnasium 1.x vector envs reset a finished sub-environment by themselves. We ask for the ``SAME_STEP`` mode: the
 observation returned for a finished env is already the next episode's first, and the true last observation is in
@@ -29,6 +31,9 @@ from torch import nn
 from .encoder import make_encoder, make_mlp
 from .schedules import rl_learning_rate
 from .training import Trainer
+
+
+VECTOR_NETS = ("separate", "shared")
 
 
 @dataclass
@@ -70,7 +75,11 @@ class PPOConfig:
     head_hidden: tuple = (64,)
     """hidden layers of the policy and value heads"""
     mlp_hidden: tuple = (64, 64)
-    """hidden layers of the MLP encoder (vector observations only)"""
+    """hidden layers of the MLPs for vector observations"""
+    vector_net: str = "separate"
+    """vector observations only. ``"separate"``: pi and V are two tanh MLPs of ``mlp_hidden`` on the observation
+    itself (s = o), Stable-Baselines3's ``MlpPolicy``; ``"shared"``: the pixel network's layout, an MLP encoder phi
+    (ReLU, ``state_dim`` out) under both heads"""
     seed: int = 0
     """seeds torch, the action sampling and the environments (env i gets seed + i)"""
     checkpoint_every: int = 20
@@ -97,6 +106,8 @@ class PPOConfig:
             if not getattr(self, name) >= 0:
                 raise ValueError(f"PPOConfig.{name} must be >= 0, got {getattr(self, name)!r}")
         self.head_hidden, self.mlp_hidden = tuple(self.head_hidden), tuple(self.mlp_hidden)
+        if self.vector_net not in VECTOR_NETS:
+            raise ValueError(f"PPOConfig.vector_net={self.vector_net!r}; choose one of {VECTOR_NETS}")
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"PPOConfig.env_kwargs must be a dict, got {self.env_kwargs!r}")
 
@@ -125,6 +136,9 @@ class ActorCritic(nn.Module):
         # a ReLU first: the state itself is linear (no activation), as the SRL priors want it
         self.policy_head = nn.Sequential(nn.ReLU(), make_mlp(state_dim, head_hidden, n_actions))
         self.value_head = nn.Sequential(nn.ReLU(), make_mlp(state_dim, head_hidden, 1))
+        self._init_heads()
+
+    def _init_heads(self):
         for head, last_gain in ((self.policy_head, 0.01), (self.value_head, 1.0)):
             linears = [m for m in head.modules() if isinstance(m, nn.Linear)]
             for layer in linears[:-1]:
@@ -138,6 +152,30 @@ class ActorCritic(nn.Module):
         state = self.encoder(obs)
         logits, value = self.heads(state)
         return logits, value, state
+
+
+class AsFloat(nn.Module):
+    """The identity encoder of ``SeparateMLPActorCritic``: s = o, as float32 (a caller may pass float64 or ints)."""
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs.to(torch.float32)
+
+
+class SeparateMLPActorCritic(ActorCritic):
+    """For vector observations: pi and V as two separate tanh MLPs on the observation, s = o (the layout of
+    Stable-Baselines3's ``MlpPolicy``). ``obs (B, obs_dim) -> logits (B, n_actions), value (B,), state (B, obs_dim)``.
+
+    Why not one shared trunk as for pixels: there the CNN is worth sharing, here it is small, and the value loss
+    (returns in the hundreds) would pull the policy's features around. Measured on MobileRobot's ground truth, fixed
+    target, seed 0, 100k steps: greedy return 99 shared, 244 separate (the expert's 244).
+    """
+
+    def __init__(self, obs_dim: int, n_actions: int, hidden: Sequence[int]):
+        nn.Module.__init__(self)
+        self.encoder = AsFloat()
+        self.policy_head = make_mlp(obs_dim, hidden, n_actions, nn.Tanh)
+        self.value_head = make_mlp(obs_dim, hidden, 1, nn.Tanh)
+        self._init_heads()
 
 
 def make_vec_env(env: str | gym.vector.VectorEnv, n_envs: int, env_kwargs: dict) -> gym.vector.VectorEnv:
@@ -161,8 +199,14 @@ class PPO(Trainer):
         cfg = self.config
         if not isinstance(self.envs.single_action_space, gym.spaces.Discrete):
             raise ValueError(f"PPO here handles Discrete actions; {self.env_id} has {self.envs.single_action_space}")
-        encoder = make_encoder(self.envs.single_observation_space, cfg.state_dim, cfg.mlp_hidden)
-        self.agent = ActorCritic(encoder, cfg.state_dim, self.envs.single_action_space.n, cfg.head_hidden)
+        space, n_actions = self.envs.single_observation_space, self.envs.single_action_space.n
+        if not self.pixels and cfg.vector_net == "separate":
+            if len(space.shape) != 1:
+                raise ValueError(f"PPOConfig.vector_net='separate' needs a 1-D observation space, got {space}")
+            self.agent = SeparateMLPActorCritic(space.shape[0], n_actions, cfg.mlp_hidden)
+        else:
+            encoder = make_encoder(space, cfg.state_dim, cfg.mlp_hidden)
+            self.agent = ActorCritic(encoder, cfg.state_dim, n_actions, cfg.head_hidden)
         self.optimizers = {"rl": torch.optim.Adam(self.agent.parameters(), lr=cfg.learning_rate, eps=cfg.adam_eps)}
 
     @property

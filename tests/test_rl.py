@@ -209,3 +209,22 @@ def test_config_errors_name_the_field():
         POARConfig(layout="autoencoder:1:8 domain:1:2")
     with pytest.raises(ValueError, match="method"):
         method_config("sac")
+    with pytest.raises(ValueError, match="vector_net"):
+        PPOConfig(vector_net="tied")
+
+
+def test_vector_observations_get_separate_policy_and_value_networks():
+    """From vectors pi and V share no weight (SB3's MlpPolicy); "shared" keeps the pixel network's single trunk."""
+    config = dict(SMALL, env_kwargs={"obs_mode": "state"})
+    agent = PPO(ENV, PPOConfig(**config)).agent
+    policy, value = set(agent.policy_head.parameters()), set(agent.value_head.parameters())
+    assert not policy & value and not list(agent.encoder.parameters())
+    assert sum(isinstance(m, torch.nn.Tanh) for m in agent.policy_head.modules()) == 2
+    obs = np.array([1.0, 2.0, 3.0, 3.0])  # float64, as a user may pass it
+    logits, v, state = agent(torch.as_tensor(obs)[None])
+    assert logits.shape == (1, 4) and v.shape == (1,) and torch.equal(state, torch.tensor([[1.0, 2.0, 3.0, 3.0]]))
+    # the value loss moves no policy weight
+    v.sum().backward()
+    assert all(p.grad is None for p in agent.policy_head.parameters())
+    shared = PPO(ENV, PPOConfig(**config, vector_net="shared", state_dim=16)).agent
+    assert len(list(shared.encoder.parameters())) > 0 and shared(torch.as_tensor(obs)[None])[2].shape == (1, 16)
