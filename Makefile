@@ -66,10 +66,11 @@ $(VENV)/.installed-bench: $(VENV)/.installed
 	$(PIP) -e ".[bench]"
 	@touch $@
 
-bench: $(VENV)/.installed-bench  ## every speed benchmark (the RL one against Stable-Baselines3)
+bench: $(VENV)/.installed-bench  ## every benchmark: speed (the RL one against Stable-Baselines3), learning from vectors
 	$(BIN)/python -m poar_lite bench-envs
 	$(BIN)/python -m poar_lite.bench_srl
 	$(BIN)/python -m poar_lite.bench_rl
+	OMP_NUM_THREADS=1 $(BIN)/python -m poar_lite.bench_vector
 
 clean:
 	rm -rf $(VENV) book/_build runs

@@ -165,8 +165,10 @@ def main(argv=None) -> int:
     if args.list:
         for spec in specs:
             print(f"{'done' if grid.is_done(spec) else 'todo'}  {spec.key:60s} {spec.steps:>8d} steps  ~{spec.cost / 60:.0f} min")
-        total = sum(spec.cost for spec in specs if not grid.is_done(spec))
-        print(f"left: ~{total / 3600:.1f} h of one core, ~{total / 3600 / args.jobs:.1f} h with --jobs {args.jobs}")
+        for what, chosen in (("all of it", specs), ("left", [spec for spec in specs if not grid.is_done(spec)])):
+            total = sum(spec.cost for spec in chosen)
+            print(f"{what}: {len(chosen)} runs, ~{total / 3600:.1f} h of one core, "
+                  f"~{total / 3600 / args.jobs:.1f} h with --jobs {args.jobs}")
         return 0
     rows = run_grid(specs, grid, jobs=args.jobs)
     return 1 if any(error for _, _, error in rows) else 0
