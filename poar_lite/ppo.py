@@ -167,7 +167,7 @@ class SeparateMLPActorCritic(ActorCritic):
 
     Why not one shared trunk as for pixels: there the CNN is worth sharing, here it is small, and the value loss
     (returns in the hundreds) would pull the policy's features around. Measured on MobileRobot's ground truth, fixed
-    target, seed 0, 100k steps: greedy return 99 shared, 244 separate (the expert's 244).
+    target, the grid's 3 seeds of 100k steps: greedy return 139 +- 57 shared, 244 +- 0 separate (the expert's 244).
     """
 
     def __init__(self, obs_dim: int, n_actions: int, hidden: Sequence[int]):
