@@ -13,7 +13,8 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
   regret is set against pixel PPO's over the same first 60k steps. The decoupled baseline's weight rows run 100k
   steps (its offline stage costs the same whatever the RL budget) and sit beside Table 1's decoupled-split.
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
-  300k; pixel PPO and POAR over the same 300k.
+  300k; pixel PPO and POAR over the same 300k; ``--experiment reward_weight``: POAR with more weight on the reward
+  prior, the same 300k.
 * ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
 
 ``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
@@ -136,6 +137,18 @@ def random_target(seeds=None) -> list[RunSpec]:
                      srl_schedule="constant") for s in seeds])
 
 
+#: the default split layout with the reward prior weighted 20 instead of 5
+REWARD20_LAYOUT = "autoencoder:1:200 reward:20:-1 inverse:2:20 forward:1:10"
+
+
+def reward_weight(seeds=None) -> list[RunSpec]:
+    """Why POAR's states miss the random target (notebook 09): only the reward prior needs the target, and it is
+    weighted 5 against the reconstruction's 1 over 4096 pixels. POAR-split with a constant lr2 and the reward prior
+    weighted 20, MobileRobot with a random target, 300k steps (2 seeds: a first test of that reading)."""
+    return [_spec("reward_weight", "MobileRobot", "poar-split", s, 300_000, "poar-split_r20_srl=constant",
+                  layout=REWARD20_LAYOUT, srl_schedule="constant") for s in seeds or (0, 1)]
+
+
 ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)
 
 
@@ -227,4 +240,4 @@ def arm(seeds=None) -> list[RunSpec]:
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
 EXPERIMENTS = {"table1": table1, "schedule": schedule, "domain": domain, "alpha": alpha, "weights": weights,
                "arm": arm}
-EXTRA_EXPERIMENTS = {"random_target": random_target}
+EXTRA_EXPERIMENTS = {"random_target": random_target, "reward_weight": reward_weight}
