@@ -209,6 +209,11 @@ class PPO(Trainer):
             self.agent = ActorCritic(encoder, cfg.state_dim, n_actions, cfg.head_hidden)
         self.optimizers = {"rl": torch.optim.Adam(self.agent.parameters(), lr=cfg.learning_rate, eps=cfg.adam_eps)}
 
+    @classmethod
+    def _saved_config(cls, saved: dict) -> dict:
+        # checkpoints from before ``vector_net`` existed used the shared trunk for vector observations too
+        return {"vector_net": "shared", **saved}
+
     @property
     def policy(self) -> ActorCritic:
         return self.agent

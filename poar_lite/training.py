@@ -292,10 +292,15 @@ class Trainer:
     def _from_checkpoint(cls, ckpt: dict, path: Path, env=None, run_dir=None):
         if ckpt["algorithm"] != cls.algorithm:
             raise ValueError(f"{path} holds a {ckpt['algorithm']!r} model; load it with that class, not {cls.__name__}")
-        config = cls.config_class(**ckpt["config"])
+        config = cls.config_class(**cls._saved_config(dict(ckpt["config"])))
         model = cls(env if env is not None else ckpt["env_id"], config, run_dir=run_dir or path.parent)
         model._restore(ckpt)
         return model
+
+    @classmethod
+    def _saved_config(cls, saved: dict) -> dict:
+        """A checkpoint's config fields, with what a field added since then meant before it existed."""
+        return saved
 
     def _restore(self, ckpt: dict) -> None:
         for name, module in self._modules().items():

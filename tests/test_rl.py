@@ -228,3 +228,13 @@ def test_vector_observations_get_separate_policy_and_value_networks():
     assert all(p.grad is None for p in agent.policy_head.parameters())
     shared = PPO(ENV, PPOConfig(**config, vector_net="shared", state_dim=16)).agent
     assert len(list(shared.encoder.parameters())) > 0 and shared(torch.as_tensor(obs)[None])[2].shape == (1, 16)
+
+
+def test_a_checkpoint_from_before_vector_net_loads_with_the_shared_trunk(tmp_path):
+    config = PPOConfig(**dict(SMALL, env_kwargs={"obs_mode": "state"}), vector_net="shared", state_dim=16)
+    path = PPO(ENV, config).learn(32).save(tmp_path / "old.pt")
+    ckpt = torch.load(path, weights_only=True)
+    del ckpt["config"]["vector_net"]  # what a checkpoint written before the field existed holds
+    torch.save(ckpt, path)
+    model = PPO.load(path)
+    assert model.config.vector_net == "shared" and model.update == 1
