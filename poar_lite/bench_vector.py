@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 
+import gymnasium as gym
 import numpy as np
 import torch
 
@@ -23,8 +24,6 @@ TASKS = {"CartPole-v1": {}, "poar_lite/MobileRobot-v0": {"obs_mode": "state", "r
 
 
 def _greedy_return(predict, env_id: str, env_kwargs: dict, seed: int, episodes: int = 10) -> float:
-    import gymnasium as gym
-
     env = gym.make(env_id, **env_kwargs)
     returns = []
     for k in range(episodes):
