@@ -41,8 +41,10 @@ def _greedy_return(predict, env_id: str, env_kwargs: dict, seed: int, episodes: 
 def run_ours(env_id: str, env_kwargs: dict, steps: int, seed: int) -> tuple[float, float]:
     model = PPO(env_id, PPOConfig(seed=seed, env_kwargs=env_kwargs, checkpoint_every=0))
     model.learn(steps)
-    tail = [row for row in model.history if row["global_step"] > 0.9 * steps]
-    train = float(np.nanmean([row["charts/episodic_return"] for row in tail]))
+    # per episode, as SB3's side counts: each update's mean return weighted by the episodes that ended in it
+    tail = [row for row in model.history if row["global_step"] > 0.9 * steps and row["charts/episodes"] > 0]
+    train = float(np.average([row["charts/episodic_return"] for row in tail],
+                             weights=[row["charts/episodes"] for row in tail]))
     greedy = _greedy_return(lambda o: int(model.predict(o, deterministic=True)[0]), env_id, env_kwargs, seed)
     return train, greedy
 

@@ -71,9 +71,9 @@ class PPOConfig:
     adam_eps: float = 1e-5
     """Adam's epsilon"""
     state_dim: int = 256
-    """width of the state s = phi(o) that the heads read"""
+    """width of the state s = phi(o) that the heads read (pixels, or vectors with ``vector_net="shared"``)"""
     head_hidden: tuple = (64,)
-    """hidden layers of the policy and value heads"""
+    """hidden layers of the policy and value heads on s (not used by ``vector_net="separate"``)"""
     mlp_hidden: tuple = (64, 64)
     """hidden layers of the MLPs for vector observations"""
     vector_net: str = "separate"
