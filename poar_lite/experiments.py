@@ -14,7 +14,7 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
   steps (its offline stage costs the same whatever the RL budget) and sit beside Table 1's decoupled-split.
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
   300k; pixel PPO and POAR over the same 300k; ``--experiment reward_weight``: POAR with more weight on the reward
-  prior, the same 300k.
+  prior, and ``--experiment random_target_alpha``: POAR with alpha = 1, the same 300k.
 * ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
 
 ``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
@@ -149,6 +149,16 @@ def reward_weight(seeds=None) -> list[RunSpec]:
                   layout=REWARD20_LAYOUT, srl_schedule="constant") for s in seeds or (0, 1)]
 
 
+def random_target_alpha(seeds=None) -> list[RunSpec]:
+    """Second reading of POAR's miss on the random target: with alpha = 0.001 the encoder learns from the priors
+    alone (Adam's epsilon swallows so small an RL gradient, notebook 06), and no prior needs the target's place
+    except the reward's, whose +1 is rare. Pixel PPO's own encoder does learn it, slowly (its curve still rises at
+    300k). POAR-split with alpha = 1 (the RL gradient trains phi in full, the priors too) and a constant lr2, the same
+    300k steps, 2 seeds."""
+    return [_spec("random_target_alpha", "MobileRobot", "poar-split", s, 300_000, "poar-split_alpha=1_srl=constant",
+                  alpha=1.0, srl_schedule="constant") for s in seeds or (0, 1)]
+
+
 ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)
 
 
@@ -240,4 +250,5 @@ def arm(seeds=None) -> list[RunSpec]:
 #: the default grid (``python -m poar_lite grid``); ``random_target`` is issue 4's longer bar, run on request
 EXPERIMENTS = {"table1": table1, "schedule": schedule, "domain": domain, "alpha": alpha, "weights": weights,
                "arm": arm}
-EXTRA_EXPERIMENTS = {"random_target": random_target, "reward_weight": reward_weight}
+EXTRA_EXPERIMENTS = {"random_target": random_target, "reward_weight": reward_weight,
+                     "random_target_alpha": random_target_alpha}
