@@ -13,7 +13,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from .encoder import RELU_GAIN, PixelEncoder, is_pixel_space, make_mlp, masked_mean, orthogonal_init, scale_pixels
+from .encoder import (RELU_GAIN, PixelEncoder, compute_in, is_pixel_space, make_mlp, masked_mean, orthogonal_init,
+                      scale_pixels)
 
 
 class ConvTranspose2dAsConv(nn.ConvTranspose2d):
@@ -62,6 +63,9 @@ class PixelDecoder(nn.Module):
     encoder accepts.
     """
 
+    precision = "float32"
+    """what the layers compute in (``encoder.use_precision``); the output is float32 either way"""
+
     def __init__(self, state_dim: int, obs_shape: Sequence[int] = (64, 64, 3)):
         super().__init__()
         mirror = PixelEncoder(obs_shape, state_dim)  # validates obs_shape and state_dim, gives the sizes to mirror
@@ -85,8 +89,10 @@ class PixelDecoder(nn.Module):
 
     def forward(self, state: torch.Tensor) -> torch.Tensor:
         """``(B, state_dim)`` -> ``(B, H, W, 3)`` in [-1, 1]."""
-        x = self.linear(state).view(-1, *self.feature_shape)
-        return self.deconvs(x).permute(0, 2, 3, 1)  # back to channels last, like the observations
+        with compute_in(self.precision):
+            x = self.linear(state).view(-1, *self.feature_shape)
+            picture = self.deconvs(x).permute(0, 2, 3, 1)  # back to channels last, like the observations
+        return picture.float()
 
 
 class MLPDecoder(nn.Module):

@@ -1,7 +1,9 @@
 """Training speed: own PPO against Stable-Baselines3 PPO (same CNN, same hyperparameters, same env), and POAR.
 
-Run: ``python -m poar_lite.bench_rl [--steps 16384] [--repeats 3] [--env poar_lite/MobileRobot-v0]`` (needs
-``pip install stable-baselines3``; without it the SB3 row is skipped). Every learner first trains one rollout to
+Run: ``python -m poar_lite.bench_rl [--steps 16384] [--repeats 3] [--env poar_lite/MobileRobot-v0] [--no-bf16]``
+(needs ``pip install stable-baselines3``; without it the SB3 row is skipped). Our learners are timed in float32
+and with ``precision="bfloat16"`` (the pixel networks under CPU autocast; SB3 has no such switch, so its row is
+float32). Every learner first trains one rollout to
 warm up, then is timed over ``--steps`` environment steps; the learners take turns, ``--repeats`` rounds, and the
 ratios are computed within each round and reported as the median (a shared 2-core machine drifts by 10-30% between
 minutes, more than the differences measured). A benchmark, not a test.
@@ -13,6 +15,7 @@ head, as our PixelEncoder (state_dim 256) with ``head_hidden=(64,)``. Same setti
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
@@ -46,30 +49,50 @@ def _time_sb3(env_id: str, steps: int) -> float | None:
     return steps / (time.perf_counter() - start)
 
 
+#: our learners: key -> (what the table calls it, class, config); each also runs in bfloat16 unless --no-bf16
+OURS = {
+    "ppo": ("poar_lite PPO (pixels)", PPO, PPOConfig()),
+    "poar": ("poar_lite POAR (default layout)", POAR, POARConfig()),
+    # alpha = 0: one backward pass through phi serves both optimizers (the RL loss stops at the state), the cost
+    # floor of POAR's two-optimizer step; alpha > 0 needs the encoder's backward twice (poar.py)
+    "poar_alpha0": ("poar_lite POAR, alpha = 0", POAR, POARConfig(alpha=0.0)),
+}
+RATIOS = {"own PPO / SB3 PPO": ("ppo", "sb3"), "POAR / own PPO": ("poar", "ppo"),
+          "POAR alpha=0 / own PPO": ("poar_alpha0", "ppo"),
+          "own PPO bf16 / SB3 PPO": ("ppo_bf16", "sb3"), "POAR bf16 / own PPO bf16": ("poar_bf16", "ppo_bf16")}
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="poar_lite/MobileRobot-v0")
     parser.add_argument("--steps", type=int, default=16384)
     parser.add_argument("--repeats", type=int, default=3,
-                        help="rounds of (PPO, POAR, SB3), interleaved so that a slow spell of the machine hits all")
+                        help="rounds of all learners, interleaved so that a slow spell of the machine hits all")
+    parser.add_argument("--no-bf16", action="store_true", help="skip the bfloat16 rows (slow on CPUs without "
+                        "bfloat16 units)")
     args = parser.parse_args(argv)
+    names = {"sb3": "Stable-Baselines3 PPO (pixels)"}
     rounds = []
     for _ in range(args.repeats):
-        rounds.append({"ppo": _time_ours(PPO, PPOConfig(), args.env, args.steps),
-                       "poar": _time_ours(POAR, POARConfig(), args.env, args.steps),
-                       "sb3": _time_sb3(args.env, args.steps)})
-    names = {"ppo": "poar_lite PPO (pixels)", "sb3": "Stable-Baselines3 PPO (pixels)",
-             "poar": "poar_lite POAR (default layout)"}
-    print(f"{'learner':34s} steps/s (median of {args.repeats}; each round)")
+        times = {}
+        for key, (name, cls, config) in OURS.items():
+            names[key] = name
+            times[key] = _time_ours(cls, config, args.env, args.steps)
+            if not args.no_bf16 and key != "poar_alpha0":
+                names[key + "_bf16"] = name + ", bfloat16"
+                times[key + "_bf16"] = _time_ours(cls, dataclasses.replace(config, precision="bfloat16"),
+                                                  args.env, args.steps)
+        times["sb3"] = _time_sb3(args.env, args.steps)
+        rounds.append(times)
+    print(f"{'learner':40s} steps/s (median of {args.repeats}; each round)")
     for key, name in names.items():
-        values = [r[key] for r in rounds if r[key] is not None]
+        values = [r[key] for r in rounds if r.get(key) is not None]
         if values:
-            print(f"{name:34s} {np.median(values):8.0f}   {', '.join(f'{v:.0f}' for v in values)}")
-    ratios = {"own PPO / SB3 PPO": ("ppo", "sb3"), "POAR / own PPO": ("poar", "ppo")}
-    for label, (top, bottom) in ratios.items():
-        values = [r[top] / r[bottom] for r in rounds if r[top] is not None and r[bottom] is not None]
+            print(f"{name:40s} {np.median(values):8.0f}   {', '.join(f'{v:.0f}' for v in values)}")
+    for label, (top, bottom) in RATIOS.items():
+        values = [r[top] / r[bottom] for r in rounds if r.get(top) is not None and r.get(bottom) is not None]
         if values:  # ratio within each round, then the median: both sides of a ratio ran minutes apart at most
-            print(f"{label:17s} = {np.median(values):.2f}   ({', '.join(f'{v:.2f}' for v in values)})")
+            print(f"{label:26s} = {np.median(values):.2f}   ({', '.join(f'{v:.2f}' for v in values)})")
 
 
 if __name__ == "__main__":

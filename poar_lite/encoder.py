@@ -73,6 +73,29 @@ def orthogonal_init(module: nn.Module, gain: float) -> nn.Module:
 
 RELU_GAIN = 2 ** 0.5
 
+PRECISIONS = ("float32", "bfloat16")
+
+
+def compute_in(precision: str):
+    """A context in which convolutions and linear layers compute in ``precision``.
+
+    ``"float32"``: nothing changes. ``"bfloat16"``: PyTorch's CPU autocast runs them in bfloat16 (8 bits of
+    mantissa) while the weights, their gradients and Adam's statistics stay float32. Fast only on CPUs with
+    bfloat16 units (Intel AMX or AVX512-BF16: Sapphire Rapids and newer); elsewhere it is slower than float32.
+    """
+    return torch.autocast("cpu", dtype=torch.bfloat16, enabled=precision == "bfloat16")
+
+
+def use_precision(model: nn.Module, precision: str) -> nn.Module:
+    """Make the pixel encoder and decoder inside ``model`` compute in ``precision`` (see ``compute_in``); returns
+    ``model``. Their outputs stay float32, so what reads them (heads, priors, losses) computes in float32."""
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision={precision!r}; choose one of {PRECISIONS}")
+    for module in model.modules():
+        if hasattr(module, "precision"):
+            module.precision = precision
+    return model
+
 
 def _check_state_dim(state_dim) -> int:
     if isinstance(state_dim, bool) or not isinstance(state_dim, (int, np.integer)) or state_dim < 1:
@@ -86,6 +109,9 @@ class PixelEncoder(nn.Module):
     Sized for 64x64 (the conv stack ends at 64 x 4 x 4 = 1024 features there); any image of at least
     36x36 works, as the flattened size is measured with a dummy forward pass.
     """
+
+    precision = "float32"
+    """what the convs and the linear layer compute in (``use_precision``); the output is float32 either way"""
 
     def __init__(self, obs_shape: Sequence[int] = (64, 64, 3), state_dim: int = 32):
         super().__init__()
@@ -122,7 +148,9 @@ class PixelEncoder(nn.Module):
         if tuple(obs.shape[1:]) != self.obs_shape:
             raise ValueError(f"obs must have shape (B, {', '.join(map(str, self.obs_shape))}), got {tuple(obs.shape)}")
         x = scale_pixels(obs).permute(0, 3, 1, 2)  # torch convs want channels first
-        return self.linear(self.convs(x).flatten(1))
+        with compute_in(self.precision):
+            state = self.linear(self.convs(x).flatten(1))
+        return state.float()  # a no-op in float32
 
 
 class MLPEncoder(nn.Module):

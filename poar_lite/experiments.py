@@ -45,6 +45,7 @@ MOBILE, CIRCLE, ARM = "poar_lite/MobileRobot-v0", "poar_lite/OmniRobotCircle-v0"
 ENVS = {
     "MobileRobot": (MOBILE, {}),
     "MobileRobot-fixed": (MOBILE, {"random_target": False}),
+    "MobileRobot-1M": (MOBILE, {}),  # the random target again: the 1M-step runs, apart from the 300k ones
     "OmniRobotCircle": (CIRCLE, {}),
     "ArmButton": (ARM, {}),
 }
@@ -159,6 +160,27 @@ def random_target_alpha(seeds=None) -> list[RunSpec]:
                   alpha=1.0, srl_schedule="constant") for s in seeds or (0, 1)]
 
 
+def random_target_1m(seeds=None) -> list[RunSpec]:
+    """Issue 4's bar at its full budget: MobileRobot with a random target, 1M steps, pixel PPO against the one POAR
+    variant that beat it at 300k (``random_target_alpha``: alpha = 1, a constant lr2). ~75 min per POAR run and
+    ~25 per pixel PPO run with two side by side, so 2 seeds by default; folder ``MobileRobot-1M``."""
+    seeds = seeds or (0, 1)
+    return ([_spec("random_target_1m", "MobileRobot-1M", "poar-split", s, 1_000_000,
+                   "poar-split_alpha=1_srl=constant", alpha=1.0, srl_schedule="constant") for s in seeds]
+            + [_spec("random_target_1m", "MobileRobot-1M", "ppo-pixels", s, 1_000_000) for s in seeds])
+
+
+def precision(seeds=None) -> list[RunSpec]:
+    """Does ``precision="bfloat16"`` (``bench_rl``: ~1.5x faster PPO steps on this CPU) learn what float32 learns?
+    Pixel PPO and POAR-split with a constant lr2 on MobileRobot-fixed, 100k steps, 3 seeds, beside Table 1's and
+    ``schedule``'s float32 runs of the same commands."""
+    seeds = seeds or DEFAULT_SEEDS
+    return ([_spec("precision", "MobileRobot-fixed", "ppo-pixels", s, 100_000, "ppo-pixels_bf16",
+                   precision="bfloat16") for s in seeds]
+            + [_spec("precision", "MobileRobot-fixed", "poar-split", s, 100_000, "poar-split_srl=constant_bf16",
+                     srl_schedule="constant", precision="bfloat16") for s in seeds])
+
+
 ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)
 
 
@@ -251,4 +273,5 @@ def arm(seeds=None) -> list[RunSpec]:
 EXPERIMENTS = {"table1": table1, "schedule": schedule, "domain": domain, "alpha": alpha, "weights": weights,
                "arm": arm}
 EXTRA_EXPERIMENTS = {"random_target": random_target, "reward_weight": reward_weight,
-                     "random_target_alpha": random_target_alpha}
+                     "random_target_alpha": random_target_alpha, "random_target_1m": random_target_1m,
+                     "precision": precision}

@@ -28,7 +28,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from .encoder import make_encoder, make_mlp
+from .encoder import PRECISIONS, make_encoder, make_mlp
 from .schedules import rl_learning_rate
 from .training import Trainer
 
@@ -80,6 +80,10 @@ class PPOConfig:
     """vector observations only. ``"separate"``: pi and V are two tanh MLPs of ``mlp_hidden`` on the observation
     itself (s = o), Stable-Baselines3's ``MlpPolicy``; ``"shared"``: the pixel network's layout, an MLP encoder phi
     (ReLU, ``state_dim`` out) under both heads"""
+    precision: str = "float32"
+    """what the pixel encoder (and POAR's decoder) compute in: "float32", or "bfloat16" (CPU autocast: weights,
+    gradients, heads and losses stay float32). bfloat16 is ~1.5x faster per PPO step on CPUs with bfloat16 units
+    (Intel AMX / AVX512-BF16), slower elsewhere; ``python -m poar_lite.bench_rl`` measures both"""
     seed: int = 0
     """seeds torch, the action sampling and the environments (env i gets seed + i)"""
     checkpoint_every: int = 20
@@ -108,6 +112,8 @@ class PPOConfig:
         self.head_hidden, self.mlp_hidden = tuple(self.head_hidden), tuple(self.mlp_hidden)
         if self.vector_net not in VECTOR_NETS:
             raise ValueError(f"PPOConfig.vector_net={self.vector_net!r}; choose one of {VECTOR_NETS}")
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"PPOConfig.precision={self.precision!r}; choose one of {PRECISIONS}")
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"PPOConfig.env_kwargs must be a dict, got {self.env_kwargs!r}")
 

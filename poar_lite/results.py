@@ -155,7 +155,7 @@ def main(argv=None) -> int:
     runs = load_runs(args.root)
     print(f"{len(runs)} finished runs in {args.root}\n")
     names = {"MobileRobot-fixed": "MobileRobot-fixed", "OmniRobotCircle": "OmniRobotCircle",
-             "MobileRobot": "MobileRobot, random target"}
+             "MobileRobot": "MobileRobot, random target", "MobileRobot-1M": "MobileRobot, random target"}
     for env, name in names.items():
         rows = table(runs, env, SUMMARY_LABELS)
         if rows:

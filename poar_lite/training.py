@@ -30,7 +30,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from .encoder import is_pixel_space
+from .encoder import is_pixel_space, use_precision
 
 CHECKPOINT_FORMAT = "poar_lite-checkpoint-v1"
 
@@ -81,6 +81,8 @@ class Trainer:
         torch.manual_seed(config.seed)
         self.generator = torch.Generator().manual_seed(config.seed)  # minibatch order, SRL batches
         self._build()
+        for module in self._modules().values():
+            use_precision(module, getattr(config, "precision", "float32"))
         obs, _ = self.envs.reset(seed=config.seed)
         self._next_obs = torch.as_tensor(obs)
         self.global_step, self.update, self.total_updates = 0, 0, None

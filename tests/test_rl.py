@@ -211,6 +211,8 @@ def test_config_errors_name_the_field():
         method_config("sac")
     with pytest.raises(ValueError, match="vector_net"):
         PPOConfig(vector_net="tied")
+    with pytest.raises(ValueError, match="precision"):
+        PPOConfig(precision="float16")
 
 
 def test_vector_observations_get_separate_policy_and_value_networks():
@@ -238,3 +240,25 @@ def test_a_checkpoint_from_before_vector_net_loads_with_the_shared_trunk(tmp_pat
     torch.save(ckpt, path)
     model = PPO.load(path)
     assert model.config.vector_net == "shared" and model.update == 1
+
+
+def test_bfloat16_runs_the_pixel_networks_in_bfloat16_and_keeps_float32_weights():
+    """precision="bfloat16": encoder and decoder compute under autocast, everything stored stays float32, the
+    states agree with float32's to ~1%, and a POAR update trains (weights move, losses finite)."""
+    model = POAR(ENV, POARConfig(**SMALL_POAR, precision="bfloat16"))
+    assert model.srl.encoder.precision == "bfloat16" and model.srl.decoder.precision == "bfloat16"
+    obs = model._next_obs
+    with torch.no_grad():
+        state_bf16 = model.srl.encoder(obs)
+        model.srl.encoder.precision = "float32"
+        state_fp32 = model.srl.encoder(obs)
+        model.srl.encoder.precision = "bfloat16"
+    assert state_bf16.dtype == torch.float32
+    assert 0 < (state_bf16 - state_fp32).norm() / state_fp32.norm() < 0.03
+    before = copy.deepcopy(model.srl.state_dict())
+    model.learn(32)
+    assert all(np.isfinite(v) for k, v in model.history[-1].items() if k.startswith(("losses/", "srl/")))
+    after = model.srl.state_dict()
+    assert all(t.dtype == torch.float32 for t in after.values())
+    assert any(not torch.equal(before[k], after[k]) for k in before)
+    assert all(s["exp_avg"].dtype == torch.float32 for s in model.optimizers["srl"].state.values())
