@@ -82,8 +82,9 @@ class PPOConfig:
     (ReLU, ``state_dim`` out) under both heads"""
     precision: str = "float32"
     """what the pixel encoder (and POAR's decoder) compute in: "float32", or "bfloat16" (CPU autocast: weights,
-    gradients, heads and losses stay float32). bfloat16 is ~1.5x faster per PPO step on CPUs with bfloat16 units
-    (Intel AMX / AVX512-BF16), slower elsewhere; ``python -m poar_lite.bench_rl`` measures both"""
+    gradients, heads and losses stay float32). On CPUs with bfloat16 units (Intel AMX / AVX512-BF16) it trained
+    PPO 1.26x and POAR 1.39x as many steps/s as float32 (``python -m poar_lite.bench_rl``, README); elsewhere it is
+    slower. Pixel PPO learned the fixed-target task about as well (``grid --experiment precision``, notebook 09)"""
     seed: int = 0
     """seeds torch, the action sampling and the environments (env i gets seed + i)"""
     checkpoint_every: int = 20
