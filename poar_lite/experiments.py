@@ -151,9 +151,9 @@ def reward_weight(seeds=None) -> list[RunSpec]:
 
 
 def random_target_alpha(seeds=None) -> list[RunSpec]:
-    """Second reading of POAR's miss on the random target: with alpha = 0.001 the encoder learns from the priors
-    alone (Adam's epsilon swallows so small an RL gradient, notebook 06), and no prior needs the target's place
-    except the reward's, whose +1 is rare. Pixel PPO's own encoder does learn it, slowly (its curve still rises at
+    """Second reading of POAR's miss on the random target: with alpha = 0.001 the encoder learns mostly from the
+    priors (Adam's epsilon cuts optimizer 1's step on phi about fivefold, notebook 06), and no prior needs the
+    target's place except the reward's, whose +1 is rare. Pixel PPO's own encoder does learn it, slowly (its curve still rises at
     300k). POAR-split with alpha = 1 (the RL gradient trains phi in full, the priors too) and a constant lr2, the same
     300k steps, 2 seeds."""
     return [_spec("random_target_alpha", "MobileRobot", "poar-split", s, 300_000, "poar-split_alpha=1_srl=constant",
