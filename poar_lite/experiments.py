@@ -171,11 +171,14 @@ def random_target_1m(seeds=None) -> list[RunSpec]:
 
 
 def precision(seeds=None) -> list[RunSpec]:
-    """Does ``precision="bfloat16"`` (``bench_rl``: ~1.3x faster PPO steps on this CPU) learn what float32 learns?
-    Pixel PPO on MobileRobot-fixed, 100k steps, 3 seeds, beside Table 1's float32 runs of the same command. (POAR
-    in bfloat16 is only checked by a unit test that it trains: its 100k-step runs did not fit the session.)"""
-    return [_spec("precision", "MobileRobot-fixed", "ppo-pixels", s, 100_000, "ppo-pixels_bf16",
-                  precision="bfloat16") for s in seeds or DEFAULT_SEEDS]
+    """Does ``precision="bfloat16"`` (``bench_rl``: ~1.3x faster PPO and POAR steps on this CPU) learn what float32
+    learns? Pixel PPO and POAR-split with a constant lr2 on MobileRobot-fixed, 100k steps, 3 seeds, beside Table 1's
+    and ``schedule``'s float32 runs of the same commands."""
+    seeds = seeds or DEFAULT_SEEDS
+    return ([_spec("precision", "MobileRobot-fixed", "ppo-pixels", s, 100_000, "ppo-pixels_bf16",
+                   precision="bfloat16") for s in seeds]
+            + [_spec("precision", "MobileRobot-fixed", "poar-split", s, 100_000, "poar-split_srl=constant_bf16",
+                     srl_schedule="constant", precision="bfloat16") for s in seeds])
 
 
 ALPHAS = (0.0, 1e-3, 1e-2, 1e-1, 1.0)
