@@ -3,10 +3,10 @@
 Run: ``python -m poar_lite.bench_rl [--steps 16384] [--repeats 3] [--env poar_lite/MobileRobot-v0] [--no-bf16]``
 (needs ``pip install stable-baselines3``; without it the SB3 row is skipped). Our learners are timed in float32
 and with ``precision="bfloat16"`` (the pixel networks under CPU autocast; SB3 has no such switch, so its row is
-float32). Every learner first trains one rollout to
-warm up, then is timed over ``--steps`` environment steps; the learners take turns, ``--repeats`` rounds, and the
-ratios are computed within each round and reported as the median (a shared 2-core machine drifts by 10-30% between
-minutes, more than the differences measured). A benchmark, not a test.
+float32). Every learner first trains one rollout to warm up, then is timed over ``--steps`` environment steps; the
+learners take turns, ``--repeats`` rounds, and the ratios are computed within each round and reported as the median
+(a shared 2-core machine drifts by 10-30% between minutes, more than the differences measured). A benchmark, not a
+test.
 
 Same network: SB3's ``NatureCNN`` (32 8x8/4, 64 4x4/2, 64 3x3/1, linear to 256) with one hidden layer of 64 in each
 head, as our PixelEncoder (state_dim 256) with ``head_hidden=(64,)``. Same settings: 8 envs x 128 steps, 4 epochs of

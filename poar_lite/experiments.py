@@ -14,7 +14,9 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
   steps (its offline stage costs the same whatever the RL budget) and sit beside Table 1's decoupled-split.
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
   300k; pixel PPO and POAR over the same 300k; ``--experiment reward_weight``: POAR with more weight on the reward
-  prior, and ``--experiment random_target_alpha``: POAR with alpha = 1, the same 300k.
+  prior, and ``--experiment random_target_alpha``: POAR with alpha = 1, the same 300k; ``--experiment
+  random_target_1m``: that POAR against pixel PPO over the bar's full 1M steps (folder ``MobileRobot-1M``).
+* ``--experiment precision``: pixel PPO and POAR in bfloat16 on MobileRobot-fixed, 100k steps.
 * ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
 
 ``cost`` is an estimate of one run's seconds on one core (measured rates, ``SECONDS_PER_STEP``), used to order the
@@ -153,9 +155,9 @@ def reward_weight(seeds=None) -> list[RunSpec]:
 def random_target_alpha(seeds=None) -> list[RunSpec]:
     """Second reading of POAR's miss on the random target: with alpha = 0.001 the encoder learns mostly from the
     priors (Adam's epsilon cuts optimizer 1's step on phi about fivefold, notebook 06), and no prior needs the
-    target's place except the reward's, whose +1 is rare. Pixel PPO's own encoder does learn it, slowly (its curve still rises at
-    300k). POAR-split with alpha = 1 (the RL gradient trains phi in full, the priors too) and a constant lr2, the same
-    300k steps, 2 seeds."""
+    target's place except the reward's, whose +1 is rare. Pixel PPO's own encoder does learn it, slowly (its curve
+    still rises at 300k). POAR-split with alpha = 1 (the RL gradient trains phi in full, the priors too) and a
+    constant lr2, the same 300k steps, 2 seeds."""
     return [_spec("random_target_alpha", "MobileRobot", "poar-split", s, 300_000, "poar-split_alpha=1_srl=constant",
                   alpha=1.0, srl_schedule="constant") for s in seeds or (0, 1)]
 

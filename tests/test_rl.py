@@ -244,7 +244,8 @@ def test_a_checkpoint_from_before_vector_net_loads_with_the_shared_trunk(tmp_pat
 
 def test_bfloat16_runs_the_pixel_networks_in_bfloat16_and_keeps_float32_weights():
     """precision="bfloat16": encoder and decoder compute under autocast, everything stored stays float32, the
-    states agree with float32's to ~1%, and a POAR update trains (weights move, losses finite)."""
+    states differ from float32's but by less than 3% (bfloat16 keeps ~3 significant digits; measured ~0.6%), and a
+    POAR update trains (weights move, losses finite)."""
     model = POAR(ENV, POARConfig(**SMALL_POAR, precision="bfloat16"))
     assert model.srl.encoder.precision == "bfloat16" and model.srl.decoder.precision == "bfloat16"
     obs = model._next_obs
