@@ -164,11 +164,15 @@ def random_target_alpha(seeds=None) -> list[RunSpec]:
 
 def random_target_1m(seeds=None) -> list[RunSpec]:
     """Issue 4's bar at its full budget: MobileRobot with a random target, 1M steps, pixel PPO against the one POAR
-    variant that beat it at 300k (``random_target_alpha``: alpha = 1, a constant lr2). ~75 min per POAR run and
-    ~25 per pixel PPO run with two side by side, so 2 seeds by default; folder ``MobileRobot-1M``."""
-    seeds = seeds or (0, 1)
+    variant that beat it at 300k (``random_target_alpha``: alpha = 1, a constant lr2), and the same POAR with the
+    original's decaying lr2 (``"code"``: the priors fade out after ~200k steps, so the RL gradient alone shapes phi
+    from then on; a test of whether the priors hold POAR back late, where the constant-lr2 runs level off).
+    ~75 min per POAR run and ~25 per pixel PPO run with two side by side; folder ``MobileRobot-1M``."""
+    seeds = seeds or DEFAULT_SEEDS
     return ([_spec("random_target_1m", "MobileRobot-1M", "poar-split", s, 1_000_000,
                    "poar-split_alpha=1_srl=constant", alpha=1.0, srl_schedule="constant") for s in seeds]
+            + [_spec("random_target_1m", "MobileRobot-1M", "poar-split", s, 1_000_000, "poar-split_alpha=1",
+                     alpha=1.0) for s in seeds]
             + [_spec("random_target_1m", "MobileRobot-1M", "ppo-pixels", s, 1_000_000) for s in seeds])
 
 

@@ -144,7 +144,8 @@ TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined"
 #: Table 1's methods and the variants that explain it: POAR with a constant lr2, with and without domain resemblance,
 #: with the reward prior weighted 20, and with alpha = 1
 SUMMARY_LABELS = TABLE1_LABELS + ["poar-split_srl=constant", "poar-split_domain_srl=constant",
-                                   "poar-split_r20_srl=constant", "poar-split_alpha=1_srl=constant"]
+                                   "poar-split_r20_srl=constant", "poar-split_alpha=1_srl=constant",
+                                   "poar-split_alpha=1"]
 
 
 def main(argv=None) -> int:
