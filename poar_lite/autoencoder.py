@@ -77,10 +77,10 @@ class PixelDecoder(nn.Module):
         pad1 = ((height - 8) % 4, (width - 8) % 4)
         pad2 = ((h1 - 4) % 2, (w1 - 4) % 2)
         self.linear = nn.Linear(self.state_dim, int(torch.Size(self.feature_shape).numel()))
-        self.deconvs = nn.Sequential(
-            nn.ReLU(),
-            ConvTranspose2dAsConv(64, 64, kernel_size=3, stride=1), nn.ReLU(),
-            ConvTranspose2dAsConv(64, 32, kernel_size=4, stride=2, output_padding=pad2), nn.ReLU(),
+        self.deconvs = nn.Sequential(  # in-place ReLUs as in the encoder: what they overwrite no backward needs
+            nn.ReLU(inplace=True),
+            ConvTranspose2dAsConv(64, 64, kernel_size=3, stride=1), nn.ReLU(inplace=True),
+            ConvTranspose2dAsConv(64, 32, kernel_size=4, stride=2, output_padding=pad2), nn.ReLU(inplace=True),
             ConvTranspose2dAsConv(32, 3, kernel_size=8, stride=4, output_padding=pad1),
             nn.Tanh(),
         )
