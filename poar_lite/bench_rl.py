@@ -1,12 +1,15 @@
 """Training speed: own PPO against Stable-Baselines3 PPO (same CNN, same hyperparameters, same env), and POAR.
 
-Run: ``python -m poar_lite.bench_rl [--steps 16384] [--repeats 3] [--env poar_lite/MobileRobot-v0] [--no-bf16]``
-(needs ``pip install stable-baselines3``; without it the SB3 row is skipped). Our learners are timed in float32
-and with ``precision="bfloat16"`` (the pixel networks under CPU autocast; SB3 has no such switch, so its row is
-float32). Every learner first trains one rollout to warm up, then is timed over ``--steps`` environment steps; the
-learners take turns, ``--repeats`` rounds, and the ratios are computed within each round and reported as the median
-(a shared 2-core machine drifts by 10-30% between minutes, more than the differences measured). A benchmark, not a
-test.
+Run: ``python -m poar_lite.bench_rl [--rounds 16] [--env poar_lite/MobileRobot-v0] [--no-bf16]`` (needs ``pip
+install stable-baselines3``; without it the SB3 row is skipped). Our learners are timed in float32 and with
+``precision="bfloat16"`` (the pixel networks under CPU autocast; SB3 has no such switch, so its row is float32).
+
+How it times: every learner is built and trains one iteration (8 envs x 128 steps = 1,024 steps, then its update)
+to warm up. Then, ``--rounds`` times, each learner trains one more iteration, in turn, in an order that rotates
+from round to round. A learner's speed is 1,024 steps over its median iteration time; a ratio is the median over
+rounds of the two learners' speeds within a round. A shared 2-core machine drifts by 10-30% from one minute to the
+next, more than the differences measured, and taking turns one iteration at a time (seconds apart) lets that
+drift hit both sides of a ratio alike. A benchmark, not a test.
 
 Same network: SB3's ``NatureCNN`` (32 8x8/4, 64 4x4/2, 64 3x3/1, linear to 256) with one hidden layer of 64 in each
 head, as our PixelEncoder (state_dim 256) with ``head_hidden=(64,)``. Same settings: 8 envs x 128 steps, 4 epochs of
@@ -23,32 +26,6 @@ import numpy as np
 from .poar import POAR, POARConfig
 from .ppo import PPO, PPOConfig
 
-
-def _time_ours(cls, config, env_id: str, steps: int) -> float:
-    model = cls(env_id, config)
-    marks = {}
-    # the clock starts after the first update (warm-up: allocations, first kernels)
-    model.learn(config.batch_size + steps, callback=lambda m: marks.setdefault(m.update, time.perf_counter()))
-    return (model.global_step - config.batch_size) / (time.perf_counter() - marks[1])
-
-
-def _time_sb3(env_id: str, steps: int) -> float | None:
-    try:
-        from stable_baselines3 import PPO as SB3PPO
-        from stable_baselines3.common.env_util import make_vec_env
-    except ImportError:
-        return None
-    envs = make_vec_env(env_id, n_envs=8, seed=0)
-    model = SB3PPO("CnnPolicy", envs, n_steps=128, batch_size=256, n_epochs=4, learning_rate=2.5e-4, gamma=0.99,
-                   gae_lambda=0.95, clip_range=0.2, ent_coef=0.01, vf_coef=0.5, max_grad_norm=0.5, seed=0,
-                   policy_kwargs={"net_arch": {"pi": [64], "vf": [64]}, "features_extractor_kwargs":
-                                  {"features_dim": 256}}, device="cpu", verbose=0)
-    model.learn(1024)
-    start = time.perf_counter()
-    model.learn(steps, reset_num_timesteps=False)
-    return steps / (time.perf_counter() - start)
-
-
 #: our learners: key -> (what the table calls it, class, config); each also runs in bfloat16 unless --no-bf16
 OURS = {
     "ppo": ("poar_lite PPO (pixels)", PPO, PPOConfig()),
@@ -60,39 +37,82 @@ OURS = {
 RATIOS = {"own PPO / SB3 PPO": ("ppo", "sb3"), "POAR / own PPO": ("poar", "ppo"),
           "POAR alpha=0 / own PPO": ("poar_alpha0", "ppo"),
           "own PPO bf16 / SB3 PPO": ("ppo_bf16", "sb3"), "POAR bf16 / own PPO bf16": ("poar_bf16", "ppo_bf16")}
+#: big enough never to be reached: each call of ``learn`` below stops itself after one iteration
+NEVER = 10 ** 9
+
+
+def _ours(cls, config, env_id: str):
+    """One of our learners as ``(steps per iteration, train one iteration)``."""
+    model = cls(env_id, config)
+    return config.batch_size, lambda: model.learn(NEVER, callback=lambda m: False)  # False: stop after this one
+
+
+def _sb3(env_id: str):
+    """SB3's PPO with our settings as ``(steps per iteration, train one iteration)``, or None without SB3."""
+    try:
+        from stable_baselines3 import PPO as SB3PPO
+        from stable_baselines3.common.env_util import make_vec_env
+    except ImportError:
+        return None
+    envs = make_vec_env(env_id, n_envs=8, seed=0)
+    model = SB3PPO("CnnPolicy", envs, n_steps=128, batch_size=256, n_epochs=4, learning_rate=2.5e-4, gamma=0.99,
+                   gae_lambda=0.95, clip_range=0.2, ent_coef=0.01, vf_coef=0.5, max_grad_norm=0.5, seed=0,
+                   policy_kwargs={"net_arch": {"pi": [64], "vf": [64]}, "features_extractor_kwargs":
+                                  {"features_dim": 256}}, device="cpu", verbose=0)
+    # SB3 adds what it is given to the steps taken so far: 1,024 more is exactly one rollout and its update
+    return 1024, lambda: model.learn(1024, reset_num_timesteps=False)
+
+
+def learners(env_id: str, bf16: bool) -> dict:
+    """key -> (name, steps per iteration, train one iteration)."""
+    out = {}
+    for key, (name, cls, config) in OURS.items():
+        out[key] = (name, *_ours(cls, config, env_id))
+        if bf16 and key != "poar_alpha0":
+            out[key + "_bf16"] = (name + ", bfloat16",
+                                  *_ours(cls, dataclasses.replace(config, precision="bfloat16"), env_id))
+    sb3 = _sb3(env_id)
+    if sb3 is not None:
+        out["sb3"] = ("Stable-Baselines3 PPO (pixels)", *sb3)
+    return out
+
+
+def time_rounds(runs: dict, rounds: int) -> list[dict]:
+    """Warm each learner up with one iteration, then ``rounds`` rounds of one timed iteration each, the order
+    rotating. Returns one ``{key: steps/s}`` per round."""
+    for _, _, train in runs.values():
+        train()
+    keys, out = list(runs), []
+    for r in range(rounds):
+        speeds = {}
+        for key in keys[r % len(keys):] + keys[:r % len(keys)]:
+            _, steps, train = runs[key]
+            start = time.perf_counter()
+            train()
+            speeds[key] = steps / (time.perf_counter() - start)
+        out.append(speeds)
+    return out
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="poar_lite/MobileRobot-v0")
-    parser.add_argument("--steps", type=int, default=16384)
-    parser.add_argument("--repeats", type=int, default=3,
-                        help="rounds of all learners, interleaved so that a slow spell of the machine hits all")
+    parser.add_argument("--rounds", type=int, default=16, help="timed iterations per learner, taken in turns")
     parser.add_argument("--no-bf16", action="store_true", help="skip the bfloat16 rows (slow on CPUs without "
                         "bfloat16 units)")
     args = parser.parse_args(argv)
-    names = {"sb3": "Stable-Baselines3 PPO (pixels)"}
-    rounds = []
-    for _ in range(args.repeats):
-        times = {}
-        for key, (name, cls, config) in OURS.items():
-            names[key] = name
-            times[key] = _time_ours(cls, config, args.env, args.steps)
-            if not args.no_bf16 and key != "poar_alpha0":
-                names[key + "_bf16"] = name + ", bfloat16"
-                times[key + "_bf16"] = _time_ours(cls, dataclasses.replace(config, precision="bfloat16"),
-                                                  args.env, args.steps)
-        times["sb3"] = _time_sb3(args.env, args.steps)
-        rounds.append(times)
-    print(f"{'learner':40s} steps/s (median of {args.repeats}; each round)")
-    for key, name in names.items():
-        values = [r[key] for r in rounds if r.get(key) is not None]
-        if values:
-            print(f"{name:40s} {np.median(values):8.0f}   {', '.join(f'{v:.0f}' for v in values)}")
+    runs = learners(args.env, bf16=not args.no_bf16)
+    rounds = time_rounds(runs, args.rounds)
+    print(f"{'learner':42s} steps/s: median of {args.rounds} iterations (25th-75th percentile)")
+    for key, (name, _, _) in runs.items():
+        values = [r[key] for r in rounds]
+        low, mid, high = np.percentile(values, [25, 50, 75])
+        print(f"{name:42s} {mid:6.0f}   ({low:.0f}-{high:.0f})")
     for label, (top, bottom) in RATIOS.items():
-        values = [r[top] / r[bottom] for r in rounds if r.get(top) is not None and r.get(bottom) is not None]
-        if values:  # ratio within each round, then the median: both sides of a ratio ran minutes apart at most
-            print(f"{label:26s} = {np.median(values):.2f}   ({', '.join(f'{v:.2f}' for v in values)})")
+        if top in runs and bottom in runs:
+            values = [r[top] / r[bottom] for r in rounds]
+            low, mid, high = np.percentile(values, [25, 50, 75])
+            print(f"{label:26s} = {mid:.2f}   ({low:.2f}-{high:.2f})")
 
 
 if __name__ == "__main__":

@@ -263,3 +263,21 @@ def test_bfloat16_runs_the_pixel_networks_in_bfloat16_and_keeps_float32_weights(
     assert all(t.dtype == torch.float32 for t in after.values())
     assert any(not torch.equal(before[k], after[k]) for k in before)
     assert all(s["exp_avg"].dtype == torch.float32 for s in model.optimizers["srl"].state.values())
+
+
+def test_the_speed_benchmark_trains_one_iteration_per_call_and_takes_turns():
+    """bench_rl times one iteration per call (a learn() whose callback stops it, then continues the same run), and
+    times every learner once per round after one warm-up iteration, in an order that rotates from round to round."""
+    from poar_lite import bench_rl
+
+    model = PPO(ENV, PPOConfig(**SMALL))
+    steps, train = bench_rl._ours(lambda env_id, config: model, model.config, ENV)
+    train()
+    train()
+    assert steps == 32 and model.update == 2 and model.global_step == 64 and len(model.history) == 2
+
+    calls = []
+    fake = {key: (key, 100, lambda key=key: calls.append(key)) for key in "abc"}
+    rounds = bench_rl.time_rounds(fake, 3)
+    assert calls == list("abc") + list("abc") + list("bca") + list("cab")
+    assert len(rounds) == 3 and all(set(r) == set("abc") and min(r.values()) > 0 for r in rounds)
