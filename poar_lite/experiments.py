@@ -15,7 +15,8 @@ Budgets (all 64x64 pixels, 8 envs x 128 steps per update, 3 seeds):
 * MobileRobot with a random target (``--experiment random_target``, not in the default grid): ground-truth PPO
   300k; pixel PPO and POAR over the same 300k; ``--experiment reward_weight``: POAR with more weight on the reward
   prior, and ``--experiment random_target_alpha``: POAR with alpha = 1, the same 300k; ``--experiment
-  random_target_1m``: that POAR against pixel PPO over the bar's full 1M steps (folder ``MobileRobot-1M``).
+  random_target_1m``: that POAR, and the same with the original's decaying lr2, against pixel PPO over the
+  bar's full 1M steps (folder ``MobileRobot-1M``).
 * ``--experiment precision``: pixel PPO and POAR in bfloat16 on MobileRobot-fixed, 100k steps.
 * ArmButton, 100k steps: its MuJoCo frames are ~30x dearer than the 2-D ones (about 900 steps/s for 8 envs).
 
