@@ -175,14 +175,14 @@ class POAR(PPO):
         cfg = self.config
         width, obs_shape = cfg.srl_window, rollout["obs"].shape[2:]
         steps = start[:, None] + torch.arange(width + 1)  # (n, W + 1) frame indices
-        # rollout["obs"][steps, env[:, None]] as a gather of rows of the flattened (T + 1) N frames: the same
-        # frames, ~10x faster than advanced indexing on uint8 pictures
-        flat_frames = rollout["obs"].reshape(-1, *obs_shape)
-        frames = flat_frames.index_select(0, (steps * cfg.n_envs + env[:, None]).reshape(-1))
-        frames = frames.view(len(env), width + 1, *obs_shape)  # (n, W + 1, *obs_shape)
+        rows = steps * cfg.n_envs + env[:, None]  # (n, W + 1): those frames' rows in the flattened (T + 1) N frames
+        # index_select on the flattened frames, not rollout["obs"][steps, env[:, None]]: the same frames, ~10x
+        # faster than advanced indexing on uint8 pictures
+        flat_frames = rollout["obs"].reshape(-1, *obs_shape).index_select(0, rows.reshape(-1))
+        frames = flat_frames.view(len(env), width + 1, *obs_shape)
         transitions = steps[:, :-1]
-        index = (transitions * cfg.n_envs + env[:, None]).reshape(-1)  # rows of the flattened batch
-        states = self.srl.encoder(frames.reshape(-1, *obs_shape)).view(len(env), width + 1, -1)
+        index = rows[:, :-1].reshape(-1)  # the transitions' rows of the flattened batch (same layout, T N rows)
+        states = self.srl.encoder(flat_frames).view(len(env), width + 1, -1)
 
         rl_state = states[:, :-1].reshape(len(index), -1)
         if cfg.alpha == 0:

@@ -152,11 +152,14 @@ class Trainer:
                        desc=f"{self.algorithm} {self.env_id}")
         try:
             while self.update < n_updates:
-                snapshot = self._snapshot()  # the last consistent state, written if this iteration fails
+                # the last consistent state, written if this iteration fails; without a run folder there is
+                # nowhere to write it, so it is not taken (a copy of every weight and Adam moment per iteration)
+                snapshot = self._snapshot() if self.run_dir is not None else None
                 try:
                     metrics = self._iteration(self.update + 1, n_updates)
                 except BaseException:  # Ctrl-C, a crash, a non-finite loss: keep the last complete iteration
-                    self._write_checkpoint(snapshot)
+                    if snapshot is not None:
+                        self._write_checkpoint(snapshot)
                     raise
                 self.update += 1
                 self.global_step += self.config.batch_size
