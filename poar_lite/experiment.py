@@ -44,7 +44,8 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
         (run_dir / "config.json").write_text(json.dumps(
             {"env_id": env_id, "method": method, "steps": steps, "algorithm": model.algorithm,
              "config": _jsonable(model.config.__dict__)}, indent=2))
-    start = time.perf_counter()
+    # a resumed run counts the training time of its earlier sessions too (up to the checkpoint it resumed from)
+    start = time.perf_counter() - (model.history[-1]["time_s"] if model.history else 0.0)
     graph = _state_graph(model, run_dir, steps)
     model.learn(steps, progress_bar=progress_bar, callback=graph)
     returns = model.evaluate(eval_episodes)

@@ -318,6 +318,8 @@ class Trainer:
         torch.set_rng_state(ckpt["rng"]["torch"])
         self.generator.set_state(ckpt["rng"]["generator"])
         self.history = list(ckpt["history"])
+        # the clock goes on from the checkpoint's time: time_s counts training time over all sessions of a run
+        self._start_time = time.perf_counter() - (self.history[-1]["time_s"] if self.history else 0.0)
         self._restore_extra(ckpt["extra"])
         self._episode_return = ckpt["episodes"]["return"].numpy().copy()
         self._episode_length = ckpt["episodes"]["length"].numpy().copy()

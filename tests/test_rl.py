@@ -121,6 +121,8 @@ def test_resume_equals_uninterrupted(cls, config, tmp_path):
     assert stopped.update == 2
     resumed = cls.load(tmp_path / "checkpoint.pt").learn(total)
     assert [r["global_step"] for r in resumed.history] == [r["global_step"] for r in straight.history]
+    times = [r["time_s"] for r in resumed.history]
+    assert times == sorted(times), "time_s restarted at the resume"
     for a, b in zip(straight.history, resumed.history):
         for key in a:
             if key.startswith(("losses/", "srl/", "charts/episodic")):
