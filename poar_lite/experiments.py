@@ -244,10 +244,10 @@ DOMAIN_LAYOUT_2D = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10 doma
 
 def domain(seeds=None) -> list[RunSpec]:
     """Issue 5: POAR-split with and without the domain-resemblance prior on MobileRobot-fixed and the circling task
-    (100k steps, 2 seeds: a first look). Both with a constant lr2: under the decaying schedule the prior gets too
-    little learning rate to move the state (notebook 07). MobileRobot's runs without it are ``schedule``'s."""
+    (100k steps, 3 seeds). Both with a constant lr2: under the decaying schedule the prior gets too little learning
+    rate to move the state (notebook 07). MobileRobot's runs without it are ``schedule``'s."""
     demos = {"MobileRobot-fixed": "data/demos/MobileRobot.npz", "OmniRobotCircle": "data/demos/OmniRobotCircle.npz"}
-    seeds = seeds or (0, 1)
+    seeds = seeds or DEFAULT_SEEDS
     runs = [_spec("domain", env, "poar-split", seed, 100_000, "poar-split_domain_srl=constant",
                   layout=DOMAIN_LAYOUT_2D, demos=path, srl_schedule="constant")
             for env, path in demos.items() for seed in seeds]
