@@ -8,7 +8,6 @@ run that was cut off it resumes from the checkpoint.
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -44,8 +43,6 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
         (run_dir / "config.json").write_text(json.dumps(
             {"env_id": env_id, "method": method, "steps": steps, "algorithm": model.algorithm,
              "config": _jsonable(model.config.__dict__)}, indent=2))
-    # a resumed run counts the training time of its earlier sessions too (up to the checkpoint it resumed from)
-    start = time.perf_counter() - (model.history[-1]["time_s"] if model.history else 0.0)
     graph = _state_graph(model, run_dir, steps)
     model.learn(steps, progress_bar=progress_bar, callback=graph)
     returns = model.evaluate(eval_episodes)
@@ -55,7 +52,7 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
     summary = {"env_id": env_id, "method": method, "seed": seed, "steps": steps,
                "eval_return_mean": float(returns.mean()), "eval_return_std": float(returns.std()),
                "expert_return": target, "policy_regret": _regret(history_steps, curve, target),
-               "wall_time_s": time.perf_counter() - start, **state_quality(model)}
+               "wall_time_s": model.elapsed_s(), **state_quality(model)}
     _save_curve(model.history, run_dir / "learning_curve.png", f"{method} seed {seed}", target)
     summary_path.write_text(json.dumps(summary, indent=2))
     print(f"{run_dir}: eval return {summary['eval_return_mean']:.1f} +- {summary['eval_return_std']:.1f} "

@@ -185,10 +185,15 @@ class Trainer:
             self._write_checkpoint(self._snapshot())
         return self
 
+    def elapsed_s(self) -> float:
+        """Seconds of wall time since the model was built, or since it was loaded plus the time its checkpoint had
+        recorded (the time lost between that checkpoint and the interruption is not counted)."""
+        return time.perf_counter() - self._start_time
+
     def _record(self, metrics: dict) -> None:
         finished, self._finished = self._finished, []
         row = {"global_step": self.global_step, "update": self.update,
-               "time_s": time.perf_counter() - self._start_time,
+               "time_s": self.elapsed_s(),
                "charts/episodic_return": float(np.mean([r for r, _ in finished])) if finished else float("nan"),
                "charts/episodes": len(finished)}
         row.update(metrics)
@@ -318,7 +323,7 @@ class Trainer:
         torch.set_rng_state(ckpt["rng"]["torch"])
         self.generator.set_state(ckpt["rng"]["generator"])
         self.history = list(ckpt["history"])
-        # the clock goes on from the checkpoint's time: time_s counts training time over all sessions of a run
+        # the clock goes on from the checkpoint's time, so that a resumed run's time_s counts its earlier sessions
         self._start_time = time.perf_counter() - (self.history[-1]["time_s"] if self.history else 0.0)
         self._restore_extra(ckpt["extra"])
         self._episode_return = ckpt["episodes"]["return"].numpy().copy()

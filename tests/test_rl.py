@@ -119,10 +119,13 @@ def test_resume_equals_uninterrupted(cls, config, tmp_path):
     straight = cls(ENV, config).learn(total)
     stopped = cls(ENV, config, run_dir=tmp_path).learn(total, callback=lambda m: m.update < 2)
     assert stopped.update == 2
+    # pretend the first session trained for 1000 s: the resumed clock must go on from there, not restart at 0
+    ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=True)
+    ckpt["history"] = [{**row, "time_s": row["time_s"] + 1000.0} for row in ckpt["history"]]
+    torch.save(ckpt, tmp_path / "checkpoint.pt")
     resumed = cls.load(tmp_path / "checkpoint.pt").learn(total)
     assert [r["global_step"] for r in resumed.history] == [r["global_step"] for r in straight.history]
-    times = [r["time_s"] for r in resumed.history]
-    assert times == sorted(times), "time_s restarted at the resume"
+    assert all(row["time_s"] > 1000.0 for row in resumed.history[2:]), "time_s restarted at the resume"
     for a, b in zip(straight.history, resumed.history):
         for key in a:
             if key.startswith(("losses/", "srl/", "charts/episodic")):
