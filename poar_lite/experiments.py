@@ -26,9 +26,9 @@ grid (longest first) and by ``grid --list`` to say how long what is left will ta
 What it costs, measured (the grid's wall times, 2026-12-14): with two runs side by side on this 2-core machine, a
 100k-step POAR run takes ~6 min (~9 min on the arm), pixel PPO ~2 min, the decoupled baseline ~18 min (16 of them
 its offline stage: 3000 SRL steps on 250 random episodes, the original's recipe, which we do not shorten: that would
-weaken the baseline). The default grid is 117 runs, about 14 hours of one core, 7 with ``--jobs 2``
+weaken the baseline). The default grid is 120 runs, about 14 hours of one core, 7 with ``--jobs 2``
 (``grid --list`` prints the estimate): table1 ~5.0 core-hours (3.6 of them the decoupled runs' offline stages),
-weights ~5.2 (4.0 decoupled), arm ~1.8, alpha ~0.9, domain ~0.6, schedule ~0.3. That is well over the couple of
+weights ~5.2 (4.0 decoupled), arm ~1.8, alpha ~0.9, domain ~0.9, schedule ~0.3. That is well over the couple of
 hours we aimed at. The ways to cut it cost something the comparisons need (3 seeds, 64x64 pixels, the baseline's
 full pretraining, the circling task), so the grid stays as it is and is resumable: ``--experiment`` / ``--env`` /
 ``--method`` / ``--seeds`` pick a part (``--experiment table1 --seeds 0`` is ~50 min with two jobs), and a second
