@@ -178,7 +178,7 @@ def random_target_1m(seeds=None) -> list[RunSpec]:
 
 
 def precision(seeds=None) -> list[RunSpec]:
-    """Does ``precision="bfloat16"`` (``bench_rl``: ~1.3x faster PPO and POAR steps on this CPU) learn what float32
+    """Does ``precision="bfloat16"`` (``bench_rl``: 1.3-1.4x faster PPO and POAR steps on this CPU) learn what float32
     learns? Pixel PPO and POAR-split with a constant lr2 on MobileRobot-fixed, 100k steps, 3 seeds, beside Table 1's
     and ``schedule``'s float32 runs of the same commands."""
     seeds = seeds or DEFAULT_SEEDS

@@ -83,7 +83,7 @@ class PPOConfig:
     precision: str = "float32"
     """what the pixel encoder (and POAR's decoder) compute in: "float32", or "bfloat16" (CPU autocast: weights,
     gradients, heads and losses stay float32). On CPUs with bfloat16 units (Intel AMX / AVX512-BF16) it trained
-    PPO ~1.35x and POAR ~1.3x as many steps/s as float32 (``python -m poar_lite.bench_rl``, README); elsewhere it is
+    PPO ~1.4x and POAR ~1.3x as many steps/s as float32 (``python -m poar_lite.bench_rl``, README); elsewhere it is
     slower. On the fixed target (``grid --experiment precision``, notebook 09, 3 seeds) pixel PPO learned about as
     well in bfloat16, but POAR learned worse (regret 0.96 against 0.75 of pixel PPO's): keep POAR in float32"""
     seed: int = 0
