@@ -194,8 +194,8 @@ class POAR(PPO):
         pick = lambda x: x[transitions, env[:, None]]  # noqa: E731  (T, N) -> (n, W)
         domain = None
         if self.domain_positions is not None:
-            rows = torch.randint(len(self.domain_positions), (cfg.domain_samples,), generator=self.generator)
-            domain = self.domain_positions[rows]
+            drawn = torch.randint(len(self.domain_positions), (cfg.domain_samples,), generator=self.generator)
+            domain = self.domain_positions[drawn]
         srl_loss, losses = self.srl.loss_on_states(states, frames, pick(rollout["actions"]),
                                                    pick(rollout["env_rewards"]), ~pick(rollout["done"]), domain,
                                                    reconstruct_every=cfg.reconstruct_every)
