@@ -39,8 +39,16 @@ It is there because the sparse reward is rarely hit in 3D: only one to six of th
 lattice points press the button, and a random policy spends hardly any of its 250 steps there
 (and bumps far more often), so without shaping PPO would hardly ever see a +1 to learn from.
 
-**Ground truth** (``info["ground_truth"]`` and ``obs_mode="state"``), ``float32``:
-``[ee_x, ee_y, ee_z, button_x, button_y, button_z]`` in metres; the first three are the robot.
+**Ground truth** (``info["ground_truth"]``), ``float32``: ``[ee_x, ee_y, ee_z, button_x, button_y, button_z]`` in
+metres; the first three are the robot.
+
+**State observation** (``obs_mode="state"``, the ground-truth PPO baseline's input): the same six numbers mapped
+affinely to [-1, 1] over the workspace (the box plus a 5 cm margin for the tip; the button's height over [0, 5 cm]),
+unless ``scale_state=False``. In metres one step of the tip changes an input by 0.03 and the whole workspace spans
+less than 0.5, where the 2-D robots' coordinates span several units: a small tanh MLP then barely tells
+neighbouring cells apart, and PPO, ours and Stable-Baselines3's alike, does not learn the task in 300k steps
+(``python -m poar_lite.bench.arm`` measures both scales). The rescaling changes nothing else: same task, same
+information, same pixels.
 
 **Pixels.** A fixed camera looks down at the workspace at an angle. A dark disc drawn straight
 below the tip (a "shadow"; real shadows are switched off for speed) gives its x, y on the table,
@@ -105,7 +113,7 @@ class ArmButtonEnv(RobotEnv):
 
     def __init__(self, obs_mode="pixels", image_size=64, render_mode=None, human_size=256,
                  random_button=True, button_pos=DEFAULT_BUTTON_POS, random_start=True,
-                 move_step=MOVE_STEP):
+                 move_step=MOVE_STEP, scale_state=True):
         self.move_step = check_positive("move_step", move_step)
         if not 0.01 <= self.move_step <= 0.045:
             raise ValueError(f"move_step={move_step} is out of range; it must be in [0.01, 0.045] metres "
@@ -119,6 +127,10 @@ class ArmButtonEnv(RobotEnv):
         margin = 0.05  # the tip may stray a little off its set point
         state_low = [*(self._low[:2] - margin), 0.0, *self._low[:2], 0.0]
         state_high = [*(self._high + margin), *self._high[:2], 0.05]
+        self.scale_state = check_bool("scale_state", scale_state)
+        self.state_low, self.state_high = np.array(state_low), np.array(state_high)
+        if self.scale_state:
+            state_low, state_high = -np.ones(6), np.ones(6)
         self._setup_spaces(obs_mode, image_size, render_mode, human_size, state_low, state_high)
         self.action_space = gym.spaces.Discrete(len(ACTION_DELTAS))
 
@@ -238,6 +250,12 @@ class ArmButtonEnv(RobotEnv):
     def _ground_truth(self) -> np.ndarray:
         tip, button = self.data.site_xpos[self._tip], self.data.mocap_pos[self._button_mocap]
         return np.concatenate([tip, button]).astype(np.float32)
+
+    def _state_observation(self) -> np.ndarray:
+        truth = self._ground_truth()
+        if not self.scale_state:
+            return truth
+        return (2 * (truth - self.state_low) / (self.state_high - self.state_low) - 1).astype(np.float32)
 
     def _draw(self, size: int) -> np.ndarray:
         renderer = self._renderers.get(size)

@@ -4,7 +4,8 @@ A subclass describes its world (``_ground_truth``, ``_draw``, ``reset``/``step``
 into the two observation modes and the render for people:
 
 * ``obs_mode="pixels"``: ``uint8`` array ``(image_size, image_size, 3)``, what the encoder sees;
-* ``obs_mode="state"``: the ground-truth coordinates as ``float32``, for the ground-truth PPO baseline;
+* ``obs_mode="state"``: the ground-truth coordinates as ``float32``, for the ground-truth PPO baseline (the arm
+  gives them rescaled to [-1, 1]: see ``ArmButtonEnv``);
 * ``render_mode="rgb_array"``: ``render()`` returns a larger picture (``human_size`` pixels a side).
 
 The ground truth is always in ``info["ground_truth"]`` whatever the observation mode, so
@@ -56,11 +57,15 @@ class RobotEnv(gym.Env):
         """A picture of the world, ``uint8`` of shape ``(size, size, 3)``."""
         raise NotImplementedError
 
+    def _state_observation(self) -> np.ndarray:
+        """What ``obs_mode="state"`` observes: the ground truth itself, unless a subclass rescales it."""
+        return self._ground_truth()
+
     # -- shared --------------------------------------------------------------------------------
     def _observation(self) -> np.ndarray:
         if self.obs_mode == "pixels":
             return self._draw(self.image_size)
-        return self._ground_truth()
+        return self._state_observation()
 
     def _info(self, **extra) -> dict:
         return {"ground_truth": self._ground_truth(), **extra}

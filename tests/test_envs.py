@@ -26,10 +26,22 @@ def test_pixels_state_and_render(env_id):
     assert env.render().shape == (128, 128, 3)
     _, _, _, _, info = env.step(0)
     assert "ground_truth" in info
-    state_env = gym.make(env_id, obs_mode="state")
+    state_env = gym.make(env_id, obs_mode="state", **({"scale_state": False} if "Arm" in env_id else {}))
     state_obs, state_info = state_env.reset(seed=0)
     np.testing.assert_array_equal(state_obs, state_info["ground_truth"])
     np.testing.assert_array_equal(state_obs, gt)  # same seed, same world whatever the obs mode
+
+
+def test_arm_state_observation_is_the_ground_truth_rescaled():
+    env = gym.make("poar_lite/ArmButton-v0", obs_mode="state")
+    assert env.observation_space.low.min() == -1 and env.observation_space.high.max() == 1
+    arm = env.unwrapped
+    span = arm.state_high - arm.state_low  # the metre box (with margins) that maps to [-1, 1]
+    before, _ = env.reset(seed=3)
+    obs, _, _, _, info = env.step(0)  # +x: one lattice step of 3 cm
+    np.testing.assert_allclose(obs, 2 * (info["ground_truth"] - arm.state_low) / span - 1, rtol=1e-5, atol=1e-6)
+    assert np.all(np.abs(obs) <= 1)
+    assert obs[0] - before[0] == pytest.approx(2 * 0.03 / span[0], abs=2e-3)  # 0.15: five times the 0.03 in metres
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -183,11 +183,18 @@ ARM_POAR_VARIANTS = {
 }
 
 
+ARM_PPO_STEPS = 300_000
+
+
 def arm(seeds=None) -> list[RunSpec]:
     """The paper's Jaka result, on ArmButton: pixel PPO, ground-truth PPO, POAR with and without domain resemblance,
-    each POAR both with the original's decaying lr2 and with a constant one (``schedule``, ``domain``)."""
+    each POAR both with the original's decaying lr2 and with a constant one (``schedule``, ``domain``).
+
+    Both PPOs run 300k steps (the arm's bar: ground-truth PPO at 0.8 of the expert within 300k); the four POAR
+    variants 100k, the most this grid affords for them (POAR-split on the arm costs ~8 min per 100k steps on a core,
+    twelve runs), compared with the first 100k steps of the PPOs."""
     seeds = seeds or DEFAULT_SEEDS
-    runs = [_spec("arm", "ArmButton", m, s, 100_000) for m in ("ppo-pixels", "ppo-gt") for s in seeds]
+    runs = [_spec("arm", "ArmButton", m, s, ARM_PPO_STEPS) for m in ("ppo-pixels", "ppo-gt") for s in seeds]
     return runs + [_spec("arm", "ArmButton", "poar-split", s, 100_000, label if label != "poar-split" else "", **config)
                    for label, config in ARM_POAR_VARIANTS.items() for s in seeds]
 
