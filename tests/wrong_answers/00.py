@@ -1,7 +1,41 @@
 """Wrong answers a student might give in notebook 00 (see tests/exercises.py)."""
 
 WRONG = {
-    "clockwise-expert": [
+    "00-mobile-reward": [
+        # the rim left out: a strict < where the environment says "within 0.4, rim included"
+        '''def mobile_reward(robot, target, bumped, reach_radius=0.4):
+    distance = np.hypot(robot[0] - target[0], robot[1] - target[1])
+    if distance < reach_radius:
+        return 1.0
+    return -1.0 if bumped else 0.0
+''',
+        # the bump tested first: a robot inside the radius that bumps a wall gets -1
+        '''def mobile_reward(robot, target, bumped, reach_radius=0.4):
+    if bumped:
+        return -1.0
+    distance = np.hypot(robot[0] - target[0], robot[1] - target[1])
+    return 1.0 if distance <= reach_radius + 1e-9 else 0.0
+''',
+        # the squared distance compared with the radius (reaches 0.63 instead of 0.4)
+        '''def mobile_reward(robot, target, bumped, reach_radius=0.4):
+    squared = (robot[0] - target[0]) ** 2 + (robot[1] - target[1]) ** 2
+    if squared <= reach_radius + 1e-9:
+        return 1.0
+    return -1.0 if bumped else 0.0
+''',
+        # a square target, as it is drawn: |dx| and |dy| each within the radius
+        '''def mobile_reward(robot, target, bumped, reach_radius=0.4):
+    if abs(robot[0] - target[0]) <= reach_radius + 1e-9 and abs(robot[1] - target[1]) <= reach_radius + 1e-9:
+        return 1.0
+    return -1.0 if bumped else 0.0
+''',
+        # the bump penalty added on top of the reach reward (inside and bumped: 0)
+        '''def mobile_reward(robot, target, bumped, reach_radius=0.4):
+    distance = np.hypot(robot[0] - target[0], robot[1] - target[1])
+    return (1.0 if distance <= reach_radius + 1e-9 else 0.0) - (1.0 if bumped else 0.0)
+''',
+    ],
+    "00-clockwise-expert": [
         # the anticlockwise tangent kept: goes round, but the wrong way
         '''from poar_lite.envs.arena2d import MOVES
 
@@ -11,6 +45,53 @@ def clockwise_expert(ground_truth, radius=0.6125, gain=4.0):
     outward = z / dist
     tangent = np.array([-outward[1], outward[0]])
     return int(np.argmax(MOVES @ (tangent + gain * (radius - dist) * outward)))
+''',
+        # the tangent flipped, and the pull back to the circle flipped with it: drifts into the walls
+        '''from poar_lite.envs.arena2d import MOVES
+
+def clockwise_expert(ground_truth, radius=0.6125, gain=4.0):
+    z = np.asarray(ground_truth[:2], dtype=float)
+    dist = max(np.linalg.norm(z), 1e-6)
+    outward = z / dist
+    tangent = np.array([outward[1], -outward[0]])
+    return int(np.argmax(MOVES @ (tangent + gain * (dist - radius) * outward)))
+''',
+        # the tangent alone, no pull back to the circle
+        '''from poar_lite.envs.arena2d import MOVES
+
+def clockwise_expert(ground_truth, radius=0.6125, gain=4.0):
+    z = np.asarray(ground_truth[:2], dtype=float)
+    outward = z / max(np.linalg.norm(z), 1e-6)
+    return int(np.argmax(MOVES @ np.array([outward[1], -outward[0]])))
+''',
+        # a reflection (y negated) instead of a quarter turn
+        '''from poar_lite.envs.arena2d import MOVES
+
+def clockwise_expert(ground_truth, radius=0.6125, gain=4.0):
+    z = np.asarray(ground_truth[:2], dtype=float)
+    dist = max(np.linalg.norm(z), 1e-6)
+    outward = z / dist
+    tangent = np.array([outward[0], -outward[1]])
+    return int(np.argmax(MOVES @ (tangent + gain * (radius - dist) * outward)))
+''',
+    ],
+    "00-episode-returns": [
+        # every episode assumed 250 steps long
+        '''def episode_returns(rewards, episode_starts):
+    return np.asarray(rewards, dtype=float).reshape(-1, 250).sum(axis=1)
+''',
+        # np.split at every start, the first one (index 0) included: an empty episode comes first
+        '''def episode_returns(rewards, episode_starts):
+    return np.array([chunk.sum() for chunk in np.split(np.asarray(rewards, float), np.flatnonzero(episode_starts))])
+''',
+        # sums only between consecutive starts: the last episode is lost
+        '''def episode_returns(rewards, episode_starts):
+    starts = np.flatnonzero(episode_starts)
+    return np.array([np.sum(rewards[a:b]) for a, b in zip(starts[:-1], starts[1:])], dtype=float)
+''',
+        # episode index off by one: the cumulative count of starts used without subtracting 1
+        '''def episode_returns(rewards, episode_starts):
+    return np.bincount(np.cumsum(episode_starts), weights=rewards)
 ''',
     ],
 }
