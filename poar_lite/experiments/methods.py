@@ -10,13 +10,18 @@ name                   what it is
 ``decoupled-combined`` the same with every prior on the whole state
 ``poar-split``         POAR: PPO and the priors trained together online; split layout
 ``poar-combined``      POAR with every prior on the whole state
+``a2c-pixels``         Stable-Baselines3's A2C from pixels on our CNN (Table 1's A2C; ``baselines.py``)
+``ppo-lstm-pixels``    sb3-contrib's RecurrentPPO from pixels on our CNN (Table 1's PPO with an LSTM policy)
 =====================  ==========================================================================
+
+The last two need ``pip install -e '.[bench]'``; without it their runs fail with that message and the others go on.
 """
 from __future__ import annotations
 
 import dataclasses
 
 from ..decoupled import Decoupled, DecoupledConfig
+from .baselines import A2CBaseline, A2CConfig, LSTMBaseline, LSTMConfig
 from ..layout import DEFAULT_LAYOUT
 from ..poar import POAR, POARConfig
 from ..ppo import PPO, PPOConfig
@@ -41,6 +46,8 @@ METHODS = {
     "poar-split": (POAR, POARConfig, {"mode": "split"}, {}),
     "poar-combined": (POAR, POARConfig,
                       {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),
+    "a2c-pixels": (A2CBaseline, A2CConfig, {}, {}),
+    "ppo-lstm-pixels": (LSTMBaseline, LSTMConfig, {}, {}),
 }
 
 

@@ -35,12 +35,14 @@ def _spec(experiment, env, method, seed, steps, label="", **config) -> RunSpec:
 
 
 DEFAULT_SEEDS = (0, 1, 2)
-TABLE1_METHODS = ("ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined")
+TABLE1_METHODS = ("ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined",
+                  "a2c-pixels", "ppo-lstm-pixels")
 
 
 def table1(seeds=None) -> list[RunSpec]:
     """The paper's Table 1 (circling) and the reaching rows of its Table 2 and Fig. 4a: every method on reaching
-    (fixed target) and circling, 100k steps."""
+    (fixed target) and circling, 100k steps, with Table 1's A2C and PPO-LSTM from Stable-Baselines3 (``baselines``;
+    ACER has no maintained PyTorch implementation and is not reproduced)."""
     return [_spec("table1", env, method, seed, 100_000)
             for env in ("MobileRobot-fixed", "OmniRobotCircle") for method in TABLE1_METHODS
             for seed in seeds or DEFAULT_SEEDS]

@@ -148,7 +148,8 @@ def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | 
     return ax
 
 
-TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined"]
+TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined",
+                 "a2c-pixels", "ppo-lstm-pixels"]
 #: Table 1's methods and the variants that explain it: POAR with a constant lr2, with and without domain resemblance,
 #: with the reward prior weighted 20, and with alpha = 1
 SUMMARY_LABELS = TABLE1_LABELS + ["poar-split_srl=constant", "poar-split_domain_srl=constant",

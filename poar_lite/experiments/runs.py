@@ -79,7 +79,7 @@ def train(env_id: str, method: str, steps: int, seed: int = 0, run_dir: str | Pa
 def _state_graph(model, run_dir: Path, steps: int):
     """For pixel runs: a StateGraph callback taking ~10 snapshots over the run (3-D PCA), each saved at once to
     ``state_graph.npz`` (so a resumed run keeps the earlier ones), PNGs and ``evolution.gif`` in ``state_graph/``."""
-    if not model.pixels:
+    if not model.pixels or not getattr(model, "supports_state_graph", True):
         return None
     from ..state_graph import StateGraph, load_snapshots
 
@@ -101,7 +101,7 @@ def _state_graph(model, run_dir: Path, steps: int):
 def state_quality(model) -> dict:
     """GTC of the learned state (and of its domain slice, if any) against the robot's true position, on the frames
     of the last rollout (or a fresh one for a model loaded finished); {} for ground-truth runs."""
-    if not model.pixels:
+    if not model.pixels or not getattr(model, "supports_state_graph", True):
         return {}
     from ..metrics import ground_truth_correlation
     from ..state_graph import encode, robot_slice, rollout_frames
