@@ -1,0 +1,62 @@
+"""Wrong answers a student might give in notebook 05 (see tests/exercises.py)."""
+
+WRONG = {
+    "05-chance-level": [
+        # ln K whatever the counts: right only when the actions are uniform
+        '''def chance_cross_entropy(counts):
+    return float(np.log(len(counts)))
+''',
+        # ln of the number of actions that occur: right for equal counts only
+        '''def chance_cross_entropy(counts):
+    return float(np.log(np.count_nonzero(counts)))
+''',
+        # 0 ln 0 left in the sum: nan as soon as one action never occurs
+        '''def chance_cross_entropy(counts):
+    p = np.asarray(counts, dtype=float) / np.sum(counts)
+    return float(-(p * np.log(p)).sum())
+''',
+        # in bits (log base 2) instead of nats
+        '''def chance_cross_entropy(counts):
+    counts = np.asarray(counts, dtype=float)
+    p = counts[counts > 0] / counts.sum()
+    return float(-(p * np.log2(p)).sum())
+''',
+        # the counts not normalised to frequencies
+        '''def chance_cross_entropy(counts):
+    counts = np.asarray(counts, dtype=float)
+    c = counts[counts > 0]
+    return float(-(c * np.log(c)).sum())
+''',
+        # the cross-entropy of the most frequent action's probability alone, -ln max p
+        '''def chance_cross_entropy(counts):
+    counts = np.asarray(counts, dtype=float)
+    return float(-np.log(counts.max() / counts.sum()))
+''',
+    ],
+    "05-count-trainable": [
+        # the number of parameter tensors, not of parameters
+        '''def count_trainable(module):
+    return sum(1 for p in module.parameters() if p.requires_grad)
+''',
+        # every parameter, frozen or not
+        '''def count_trainable(module):
+    return sum(p.numel() for p in module.parameters())
+''',
+        # the state dict: frozen parameters and buffers counted too
+        '''def count_trainable(module):
+    return sum(v.numel() for v in module.state_dict().values())
+''',
+        # len(p), the size of the first dimension, instead of p.numel()
+        '''def count_trainable(module):
+    return sum(len(p) for p in module.parameters() if p.requires_grad)
+''',
+        # the module's own parameters only, without its submodules'
+        '''def count_trainable(module):
+    return sum(p.numel() for p in module.parameters(recurse=False) if p.requires_grad)
+''',
+        # a parameter shared by two layers counted twice
+        '''def count_trainable(module):
+    return sum(p.numel() for _, p in module.named_parameters(remove_duplicate=False) if p.requires_grad)
+''',
+    ],
+}
