@@ -35,16 +35,26 @@ def _spec(experiment, env, method, seed, steps, label="", **config) -> RunSpec:
 
 
 DEFAULT_SEEDS = (0, 1, 2)
-TABLE1_METHODS = ("ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined",
-                  "a2c-pixels", "ppo-lstm-pixels")
+TABLE1_METHODS = ("ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined")
 
 
 def table1(seeds=None) -> list[RunSpec]:
     """The paper's Table 1 (circling) and the reaching rows of its Table 2 and Fig. 4a: every method on reaching
-    (fixed target) and circling, 100k steps, with Table 1's A2C and PPO-LSTM from Stable-Baselines3 (``baselines``;
-    ACER has no maintained PyTorch implementation and is not reproduced)."""
+    (fixed target) and circling, 100k steps. Table 1's other baselines are ``sb3_baselines``."""
     return [_spec("table1", env, method, seed, 100_000)
             for env in ("MobileRobot-fixed", "OmniRobotCircle") for method in TABLE1_METHODS
+            for seed in seeds or DEFAULT_SEEDS]
+
+
+SB3_BASELINES = ("a2c-pixels", "ppo-lstm-pixels")
+
+
+def sb3_baselines(seeds=None) -> list[RunSpec]:
+    """Table 1's A2C and PPO with an LSTM policy (Stable-Baselines3 and sb3-contrib on our CNN, ``baselines.py``) on
+    reaching (fixed target) and circling, 100k steps like the table's other rows. Apart from ``table1`` because they
+    need ``pip install -e '.[bench]'``. ACER has no maintained PyTorch implementation and is not reproduced."""
+    return [_spec("sb3_baselines", env, method, seed, 100_000)
+            for env in ("MobileRobot-fixed", "OmniRobotCircle") for method in SB3_BASELINES
             for seed in seeds or DEFAULT_SEEDS]
 
 
@@ -204,7 +214,7 @@ def arm(seeds=None) -> list[RunSpec]:
 #: the default grid (``python -m poar_lite grid``); the extra experiments (the random-target bar, bfloat16) run on
 #: request with ``--experiment NAME``
 EXPERIMENTS = {"table1": table1, "schedule": schedule, "domain": domain, "alpha": alpha, "weights": weights,
-               "arm": arm}
+               "arm": arm, "sb3_baselines": sb3_baselines}
 EXTRA_EXPERIMENTS = {"random_target": random_target, "reward_weight": reward_weight,
                      "random_target_alpha": random_target_alpha, "random_target_1m": random_target_1m,
                      "precision": precision}
