@@ -8,7 +8,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 PIP    := $(BIN)/python -m pip install --disable-pip-version-check -q -c constraints.txt
 
-.PHONY: run tour test unit notebooks book lab kernel demos experiments results bench-envs bench clean
+.PHONY: run tour test unit notebooks book lab kernel student autograde feedback demos experiments results bench-envs bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -55,6 +55,19 @@ lab: $(VENV)/.installed-test
 kernel: $(VENV)/.installed-test  ## a Jupyter kernel "poar_lite" for your own JupyterLab or VS Code, running this .venv
 	$(BIN)/python -m ipykernel install --user --name poar_lite --display-name "poar_lite (.venv)"
 
+# nbgrader runs `alembic` from the PATH, hence the venv's bin in front; nbgrader_config.py says where things go
+NBGRADER := PATH="$(abspath $(BIN)):$$PATH" $(BIN)/nbgrader
+
+student: $(VENV)/.installed-test  ## instructors: the student release of every notebook, into course/release/notebooks
+	$(NBGRADER) generate_assignment notebooks --force
+	@echo "the student release is in course/release/notebooks"
+
+autograde: $(VENV)/.installed-test  ## instructors: grade course/submitted/<student>/notebooks/ (runs each notebook)
+	$(NBGRADER) autograde notebooks --create --force
+
+feedback: $(VENV)/.installed-test  ## instructors: HTML feedback per student, into course/feedback
+	$(NBGRADER) generate_feedback notebooks --force
+
 demos: $(VENV)/.installed  ## regenerate data/demos (deterministic)
 	$(BIN)/python -m poar_lite demos
 
@@ -78,4 +91,4 @@ bench: $(VENV)/.installed-bench  ## every benchmark: speed (the RL one against S
 	OMP_NUM_THREADS=1 $(BIN)/python -m poar_lite.bench.vector
 
 clean:
-	rm -rf $(VENV) book/_build runs
+	rm -rf $(VENV) book/_build runs course

@@ -1,0 +1,83 @@
+"""The instructor's kit works end to end: nbgrader writes the student release of every notebook, and autograding
+scores the solved notebooks full marks and the release zero.
+
+Each side runs in a copy of the course (``nbgrader_config.py`` and ``notebooks/``) in a temporary folder, the two
+autogradings at the same time (each executes every notebook once). ``tests/test_exercises.py`` checks each check
+against wrong answers.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+pytest.importorskip("nbgrader")
+
+ROOT = Path(__file__).resolve().parents[1]
+ASSIGNMENT = "notebooks"
+#: which notebooks to grade (all by default; e.g. ``POAR_LITE_GRADE_ONLY="00_*"`` for a quick look)
+ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "*")
+
+
+def course_copy(where: Path) -> Path:
+    where.mkdir(parents=True)
+    shutil.copy(ROOT / "nbgrader_config.py", where)
+    (where / ASSIGNMENT).mkdir()
+    for path in (ROOT / ASSIGNMENT).glob(f"{ONLY}.ipynb"):
+        shutil.copy(path, where / ASSIGNMENT)
+    (where / "course").mkdir()
+    return where
+
+
+def nbgrader(root: Path, *args: str, wait: bool = True):
+    """``nbgrader ARGS`` in ``root``; nbgrader runs ``alembic`` from the PATH, so the venv's bin goes first."""
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
+    command = [sys.executable, "-m", "nbgrader", *args]
+    process = subprocess.Popen(command, cwd=root, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return process.communicate()[0] if wait else process
+
+
+def release(root: Path) -> Path:
+    log = nbgrader(root, "generate_assignment", ASSIGNMENT, "--force")
+    released = root / "course" / "release" / ASSIGNMENT
+    assert "ERROR" not in log, log[-3000:]
+    assert sorted(p.name for p in released.glob("*.ipynb")) == sorted(p.name for p in (root / ASSIGNMENT).glob("*.ipynb"))
+    return released
+
+
+def submit(root: Path, student: str, notebooks: Path) -> None:
+    target = root / "course" / "submitted" / student / ASSIGNMENT
+    shutil.copytree(notebooks, target)
+
+
+def score(root: Path, student: str) -> tuple[float, float]:
+    from nbgrader.api import Gradebook
+
+    with Gradebook(f"sqlite:///{root / 'course' / 'gradebook.db'}") as gradebook:
+        submission = gradebook.find_submission(ASSIGNMENT, student)
+        return submission.score, submission.max_score
+
+
+def test_release_strips_solutions_and_autograding_scores_solution_full_and_release_zero(tmp_path):
+    roots = {side: course_copy(tmp_path / side) for side in ("solution", "release")}
+    released = {side: release(root) for side, root in roots.items()}
+    for path in released["release"].glob("*.ipynb"):
+        nb = nbformat.read(path, as_version=4)
+        text = "\n".join(cell.source for cell in nb.cells)
+        assert "### BEGIN SOLUTION" not in text and "### BEGIN HIDDEN TESTS" not in text, path.name
+        assert all(not cell.get("outputs") for cell in nb.cells if cell.cell_type == "code"), f"{path.name} has outputs"
+        assert "raise NotImplementedError()" in text, f"{path.name} has no exercise left to do"
+    submit(roots["solution"], "solution", roots["solution"] / ASSIGNMENT)
+    submit(roots["release"], "release", released["release"])
+    graders = {side: nbgrader(root, "autograde", ASSIGNMENT, "--create", "--force", wait=False)
+               for side, root in roots.items()}
+    logs = {side: process.communicate()[0] for side, process in graders.items()}
+    full, full_max = score(roots["solution"], "solution")
+    assert full_max > 0 and full == full_max, f"the solutions score {full} of {full_max}\n{logs['solution'][-3000:]}"
+    zero, zero_max = score(roots["release"], "release")
+    assert zero_max == full_max and zero == 0, f"the release scores {zero} of {zero_max}\n{logs['release'][-3000:]}"
