@@ -83,3 +83,13 @@ def test_checks_tell_wrong_from_right(path):
             report(dict(notebook=path.name, exercise=exercise.grade_id, points=exercise.points,
                         hidden_tests=exercise.has_hidden_tests, wrong_answers=len(kept.get(exercise.grade_id, [])),
                         caught_by_visible=caught_visible, caught_by_hidden_only=caught_hidden_only))
+
+
+def test_the_book_collapses_solutions_and_the_instructor_page_lists_every_exercise():
+    page = (NOTEBOOKS[0].parents[1] / "book" / "instructors.md").read_text()
+    for path in NOTEBOOKS:
+        cells = nbformat.read(path, as_version=4).cells
+        for exercise in exercises(path):
+            tags = cells[exercise.solution_index].metadata.get("tags", [])
+            assert "hide-input" in tags, f"{path.name}: solution {exercise.grade_id} is not collapsed in the book"
+            assert f"`{exercise.grade_id}`" in page, f"book/instructors.md does not list {exercise.grade_id}"

@@ -156,6 +156,11 @@ SUMMARY_LABELS = TABLE1_LABELS + ["poar-split_srl=constant", "poar-split_domain_
                                    "poar-split_r20_srl=constant", "poar-split_alpha=1_srl=constant",
                                    "poar-split_alpha=1"]
 
+#: the arm's runs: both PPOs over 300k steps, the POAR variants over 100k (``paper.arm``)
+ARM_LABELS = ["ppo-pixels", "ppo-gt", "poar-split", "poar-split_domain", "poar-split_srl=constant",
+              "poar-split_domain_srl=constant"]
+ARM_COMPARISON_STEPS = 100_000
+
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m poar_lite results", description=__doc__,
@@ -171,6 +176,11 @@ def main(argv=None) -> int:
         rows = table(runs, env, SUMMARY_LABELS)
         if rows:
             print(markdown(rows, f"{name}, {rows[0]['steps']:,} steps") + "\n")
+    rows = table(runs, "ArmButton", ARM_LABELS, budget=ARM_COMPARISON_STEPS)
+    if rows:
+        print(markdown(rows, f"ArmButton: regret over the first {ARM_COMPARISON_STEPS:,} steps (final return: "
+                             "after each run's own length)") + "\n")
+        print(markdown(table(runs, "ArmButton", ARM_LABELS[:2]), "ArmButton, the two PPOs over 300,000 steps") + "\n")
     import matplotlib
 
     matplotlib.use("Agg")
