@@ -56,6 +56,14 @@ def test_ppo_lstm_keeps_its_memory_through_an_episode(tmp_path):
         A2CBaseline.load(tmp_path)
 
 
+def test_evaluate_says_it_reads_the_course_learners_only(tmp_path):
+    from poar_lite.experiments.evaluation import load_run
+
+    train(ENV, "a2c-pixels", 1024, seed=0, run_dir=tmp_path, progress_bar=False, eval_episodes=1, **TINY)
+    with pytest.raises(ValueError, match="summary.json"):
+        load_run(tmp_path)
+
+
 def test_a_missing_package_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "sb3_contrib", None)
     with pytest.raises(ImportError, match=r"sb3-contrib.*\.\[bench\]"):

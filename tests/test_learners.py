@@ -26,7 +26,11 @@ def method_overrides(method, small, small_poar, small_decoupled):
     return overrides
 
 
-@pytest.mark.parametrize("method", list(METHODS))
+#: the course's own learners (the SB3 baselines have tests/test_baselines.py)
+OURS = [name for name, (cls, *_) in METHODS.items() if not getattr(cls, "algorithm", "").startswith(("a2c", "ppo-lstm"))]
+
+
+@pytest.mark.parametrize("method", OURS)
 def test_every_method_runs(env_id, method, small, small_poar, small_decoupled):
     model = make_model(method, env_id, **method_overrides(method, small, small_poar, small_decoupled)).learn(2 * 32)
     assert isinstance(model, METHODS[method][0])

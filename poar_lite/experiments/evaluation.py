@@ -37,7 +37,11 @@ def load_run(path: str | Path):
     ckpt = checkpoints.read(path)
     if ckpt["algorithm"] not in LEARNERS:
         raise ValueError(f"{path}: algorithm {ckpt['algorithm']!r} is not one of {list(LEARNERS)}")
-    return LEARNERS[ckpt["algorithm"]].from_checkpoint(ckpt, path)
+    cls = LEARNERS[ckpt["algorithm"]]
+    if not hasattr(cls, "from_checkpoint"):  # the SB3 baselines: their probes would need our learners' encoders
+        raise ValueError(f"{path}: a {ckpt['algorithm']!r} run (a Stable-Baselines3 baseline); evaluate reads the "
+                         "course's learners only; its final evaluation is in the run folder's summary.json")
+    return cls.from_checkpoint(ckpt, path)
 
 
 def dither_share(actions) -> float:
