@@ -148,13 +148,15 @@ def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | 
     return ax
 
 
-TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined",
-                 "a2c-pixels", "ppo-lstm-pixels"]
+TABLE1_LABELS = ["ppo-pixels", "ppo-gt", "decoupled-split", "decoupled-combined", "poar-split", "poar-combined"]
+#: Table 1's other baselines, from Stable-Baselines3 (``baselines.py``); apart, so that A2C's circling returns
+#: (about -24000) do not squash the other curves' axis
+SB3_LABELS = ["a2c-pixels", "ppo-lstm-pixels"]
 #: Table 1's methods and the variants that explain it: POAR with a constant lr2, with and without domain resemblance,
 #: with the reward prior weighted 20, and with alpha = 1
 SUMMARY_LABELS = TABLE1_LABELS + ["poar-split_srl=constant", "poar-split_domain_srl=constant",
                                    "poar-split_r20_srl=constant", "poar-split_alpha=1_srl=constant",
-                                   "poar-split_alpha=1"]
+                                   "poar-split_alpha=1"] + SB3_LABELS
 
 #: the arm's runs: both PPOs over 300k steps, the POAR variants over 100k (``paper.arm``)
 ARM_LABELS = ["ppo-pixels", "ppo-gt", "poar-split", "poar-split_domain", "poar-split_srl=constant",
