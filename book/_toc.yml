@@ -25,3 +25,6 @@ parts:
       - file: symbols
       - file: glossary
       - file: benchmarks
+  - caption: Teaching
+    chapters:
+      - file: instructors
