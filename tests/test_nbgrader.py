@@ -20,8 +20,10 @@ pytest.importorskip("nbgrader")
 
 ROOT = Path(__file__).resolve().parents[1]
 ASSIGNMENT = "notebooks"
-#: which notebooks to grade (all by default; e.g. ``POAR_LITE_GRADE_ONLY="00_*"`` for a quick look)
-ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "*")
+#: which notebooks to autograde: by default three quick ones (00, 01, 09: about two minutes), so that CI stays well
+#: under 30 minutes; ``POAR_LITE_GRADE_ONLY="*"`` grades the whole course (two executions of it, ~25 min on 2 cores).
+#: Every check of every notebook is tested against its stub and its wrong answers by test_exercises.py either way.
+ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "0[019]_*")
 
 
 def course_copy(where: Path) -> Path:
