@@ -83,16 +83,13 @@ def init_heads(policy: nn.Module) -> None:
 
 
 @dataclass
-class A2CConfig:
-    """SB3's A2C defaults (RMSprop, 5-step returns) with our PPO's entropy bonus, linear learning-rate decay and
-    8 envs."""
+class SB3Config:
+    """What both baselines share: 8 envs, the decay of the learning rate, the network's sizes, seed, device, the
+    checkpoints and the env's arguments."""
 
     n_envs: int = 8
-    n_steps: int = 5
-    learning_rate: float = 7e-4
     anneal_lr: bool = True
     gamma: float = 0.99
-    gae_lambda: float = 1.0
     ent_coef: float = 0.01
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
@@ -105,29 +102,27 @@ class A2CConfig:
 
 
 @dataclass
-class LSTMConfig:
+class A2CConfig(SB3Config):
+    """SB3's A2C defaults (RMSprop, 5-step returns) with our PPO's entropy bonus, linear learning-rate decay and
+    8 envs."""
+
+    n_steps: int = 5
+    learning_rate: float = 7e-4
+    gae_lambda: float = 1.0
+
+
+@dataclass
+class LSTMConfig(SB3Config):
     """Our PPO's settings (8 envs x 128 steps, 4 epochs of 4 minibatches, lr 2.5e-4 decaying, clip 0.2) with an LSTM
     of ``lstm_hidden`` units between the CNN and the heads."""
 
-    n_envs: int = 8
     n_steps: int = 128
     n_epochs: int = 4
     n_minibatches: int = 4
     learning_rate: float = 2.5e-4
-    anneal_lr: bool = True
-    gamma: float = 0.99
     gae_lambda: float = 0.95
     clip_coef: float = 0.2
-    ent_coef: float = 0.01
-    vf_coef: float = 0.5
-    max_grad_norm: float = 0.5
     lstm_hidden: int = 256
-    state_dim: int = 256
-    head_hidden: list = field(default_factory=lambda: [64])
-    seed: int = 0
-    device: str = "cpu"
-    checkpoint_every: int = 20
-    env_kwargs: dict = field(default_factory=dict)
 
 
 class SB3Baseline:
