@@ -2,8 +2,14 @@
 scores the solved notebooks full marks and the release zero.
 
 Each side runs in a copy of the course (``nbgrader_config.py`` and ``notebooks/``) in a temporary folder, the two
-autogradings at the same time (each executes every notebook once). ``tests/test_exercises.py`` checks each check
-against wrong answers.
+autogradings at the same time. ``tests/test_exercises.py`` checks each check against wrong answers.
+
+Every notebook is graded, but each is submitted cut after its last graded cell (students may delete ungraded cells;
+nbgrader grades what is there and restores nothing it needs). What follows the last check is the notebooks' long
+training demos, which grade nothing and which nbval already runs in full; cutting them makes the two autogradings of
+the whole course a few minutes instead of ~25. Notebook 00 is submitted whole, as a witness that an uncut submission
+grades the same. ``POAR_LITE_GRADE_WHOLE=1`` submits every notebook whole; ``POAR_LITE_GRADE_ONLY="0[01]_*"`` grades
+only the notebooks that glob names.
 """
 from __future__ import annotations
 
@@ -20,10 +26,10 @@ pytest.importorskip("nbgrader")
 
 ROOT = Path(__file__).resolve().parents[1]
 ASSIGNMENT = "notebooks"
-#: which notebooks to autograde: by default three quick ones (00, 01, 09: about two minutes), so that CI stays well
-#: under 30 minutes; ``POAR_LITE_GRADE_ONLY="*"`` grades the whole course (two executions of it, ~25 min on 2 cores).
-#: Every check of every notebook is tested against its stub and its wrong answers by test_exercises.py either way.
-ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "0[019]_*")
+#: which notebooks to autograde (a glob on their names): all of them unless told
+ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "*")
+#: which are submitted whole, not cut after their last graded cell
+WHOLE = "*" if os.environ.get("POAR_LITE_GRADE_WHOLE") == "1" else "00_*"
 
 
 def course_copy(where: Path) -> Path:
@@ -52,9 +58,23 @@ def release(root: Path) -> Path:
     return released
 
 
+def cut_after_last_grade(path: Path) -> int:
+    """Drop the cells after the notebook's last graded cell, in place; returns how many were dropped."""
+    nb = nbformat.read(path, as_version=4)
+    graded = [i for i, cell in enumerate(nb.cells) if cell.metadata.get("nbgrader", {}).get("grade")]
+    assert graded, f"{path.name} has no graded cell"
+    dropped = len(nb.cells) - graded[-1] - 1
+    nb.cells = nb.cells[: graded[-1] + 1]
+    nbformat.write(nb, path)
+    return dropped
+
+
 def submit(root: Path, student: str, notebooks: Path) -> None:
     target = root / "course" / "submitted" / student / ASSIGNMENT
     shutil.copytree(notebooks, target)
+    for path in target.glob("*.ipynb"):
+        if not path.match(f"{WHOLE}.ipynb"):
+            cut_after_last_grade(path)
 
 
 def score(root: Path, student: str) -> tuple[float, float]:
@@ -80,6 +100,9 @@ def test_release_strips_solutions_and_autograding_scores_solution_full_and_relea
                for side, root in roots.items()}
     logs = {side: process.communicate()[0] for side, process in graders.items()}
     full, full_max = score(roots["solution"], "solution")
+    points = sum(cell.metadata["nbgrader"].get("points", 0) for path in (roots["solution"] / ASSIGNMENT).glob("*.ipynb")
+                 for cell in nbformat.read(path, as_version=4).cells if cell.metadata.get("nbgrader", {}).get("grade"))
+    assert full_max == points, f"the gradebook counts {full_max} points, the notebooks hold {points}"
     assert full_max > 0 and full == full_max, f"the solutions score {full} of {full_max}\n{logs['solution'][-3000:]}"
     zero, zero_max = score(roots["release"], "release")
     assert zero_max == full_max and zero == 0, f"the release scores {zero} of {zero_max}\n{logs['release'][-3000:]}"
