@@ -21,6 +21,7 @@ from torch import nn
 from .common.checks import check_fields
 from .common.learner import Learner, set_learning_rate
 from .common.speedups import sample_actions
+from .common.vector_env import finished_episodes
 from .encoder import (PRECISIONS, IdentityEncoder, is_pixel_space, make_encoder, make_mlp, orthogonal_init,
                       use_precision)
 from .schedules import rl_learning_rate
@@ -268,7 +269,7 @@ class PPO(Learner):
             actions[t], logprobs[t] = sample_actions(logits)  # a_t ~ pi(.|o_t), and log pi(a_t|o_t)
             next_obs, reward, term, trunc, infos = envs.step(actions[t].numpy())
             env_rewards[t] = reward = torch.as_tensor(reward, dtype=torch.float32)
-            self.episodes.add(reward, np.logical_or(term, trunc))
+            self.finished_episodes += finished_episodes(infos)
             rewards[t] = reward
             cut = np.flatnonzero(trunc & ~term)
             if len(cut):  # the time limit: bootstrap from the episode's true last observation

@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from .common.vector_env import sub_envs
+
 
 def project(states, dims: int = 2, reference=None):
     """PCA of ``states`` ``(N, D)`` to ``dims`` axes: ``(points (N, dims), explained variance ratio (dims,))``.
@@ -87,7 +89,7 @@ def encode(model, obs, batch_size: int = 512) -> np.ndarray:
 
 def robot_slice(model) -> slice:
     """Which ground-truth columns are the robot's position (the poar_lite envs say; otherwise the first two)."""
-    envs = getattr(model.envs, "envs", None)
+    envs = sub_envs(model.envs)
     return getattr(envs[0].unwrapped, "robot_slice", slice(0, 2)) if envs else slice(0, 2)
 
 

@@ -149,3 +149,32 @@ def test_a_model_built_from_a_named_vector_env_loads_back(env_id, small, tmp_pat
     assert PPO.load(path, env=vec_env_36(env_id)).update == 0  # with the env given again it works
     loaded = PPO.load(path)
     assert loaded.envs.single_observation_space == model.envs.single_observation_space
+
+
+def test_episode_statistics_come_from_gymnasiums_wrapper_and_sum_the_rewards_trained_on(small):
+    """The logged returns are RecordEpisodeStatistics' sums of the float32 rewards in the rollout (circling's
+    rewards are not whole numbers), and a vector env that has the wrapper already is not wrapped twice."""
+    from gymnasium.wrappers.vector import RecordEpisodeStatistics
+
+    env_kwargs = {"obs_mode": "state", "max_episode_steps": 6}
+    model = PPO("poar_lite/OmniRobotCircle-v0", PPOConfig(**{**small, "env_kwargs": env_kwargs})).learn(32)
+    assert isinstance(model.envs, RecordEpisodeStatistics)
+    rollout = model.last_rollout  # 16 steps of 2 envs from their first reset: episodes end at steps 6 and 12
+    def episode_return(rewards):  # step by step in float64, as an episode's return accumulates
+        total = 0.0
+        for reward in rewards.tolist():
+            total += reward
+        return total
+
+    by_hand = [episode_return(rollout.env_rewards[start:start + 6, env]) for env in range(2) for start in (0, 6)]
+    assert not all(r == round(r) for r in by_hand)
+    row = model.history[0]
+    assert row["charts/episodes"] == 4
+    assert row["charts/episodic_return"] == np.mean(by_hand)
+    assert list(model.episode_stats.return_queue) == [by_hand[0], by_hand[2], by_hand[1], by_hand[3]]
+    np.testing.assert_array_equal(model.episode_stats.episode_lengths, [4, 4])  # steps 12-15 of the third
+
+    wrapped = RecordEpisodeStatistics(gym.make_vec(
+        "poar_lite/OmniRobotCircle-v0", num_envs=2, vectorization_mode="sync", obs_mode="state",
+        vector_kwargs={"autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}))
+    assert PPO(wrapped, PPOConfig(**{**small, "env_kwargs": {}})).envs is wrapped

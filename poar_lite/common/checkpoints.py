@@ -10,7 +10,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import time
-from collections import deque
 from pathlib import Path
 
 import gymnasium as gym
@@ -18,6 +17,7 @@ import numpy as np
 import torch
 
 from .logs import RunLog
+from .vector_env import sub_envs
 
 FORMAT = "poar_lite-checkpoint-v1"
 
@@ -43,7 +43,7 @@ def _time_limit(env: gym.Env):
 
 def _env_states(envs) -> list | None:
     states = []
-    for env in getattr(envs, "envs", []):
+    for env in sub_envs(envs):
         world, limit = env.unwrapped, _time_limit(env)
         if not hasattr(world, "get_state") or limit is None:
             return None
@@ -63,9 +63,9 @@ def snapshot(model) -> dict:
                 # a GPU model samples its actions with CUDA's generator
                 **({"cuda": torch.cuda.get_rng_state(model.device)} if model.device.type == "cuda" else {})},
         "next_obs": model.next_obs.clone(),
-        "episodes": {"return": torch.as_tensor(model.episodes.returns.copy()),
-                     "length": torch.as_tensor(model.episodes.lengths.copy()),
-                     "recent": list(model.episodes.recent)},
+        "episodes": {"return": torch.as_tensor(model.episode_stats.episode_returns.copy()),
+                     "length": torch.as_tensor(model.episode_stats.episode_lengths.astype(np.int64)),
+                     "recent": [float(r) for r in model.episode_stats.return_queue]},
         "env_states": _env_states(model.envs),
         "history": [dict(row) for row in model.history],  # flat rows of numbers: no deepcopy needed
         "extra": model.extra_state(),
@@ -95,20 +95,19 @@ def restore(model, ckpt: dict) -> None:
     # the clock goes on from the checkpoint's time, so that a resumed run's time_s counts its earlier sessions
     model.start_time = time.perf_counter() - (model.history[-1]["time_s"] if model.history else 0.0)
     model.load_extra_state(ckpt["extra"])
-    episodes = model.episodes
-    episodes.returns = ckpt["episodes"]["return"].numpy().copy()
-    episodes.lengths = ckpt["episodes"]["length"].numpy().copy()
-    episodes.recent = deque(ckpt["episodes"]["recent"], maxlen=episodes.recent.maxlen)
-    envs = getattr(model.envs, "envs", [])
+    envs, stats = sub_envs(model.envs), model.episode_stats
     if ckpt["env_states"] is not None and len(envs) == len(ckpt["env_states"]):
         for env, state in zip(envs, ckpt["env_states"]):
             env.unwrapped.set_state(state["world"])
             _time_limit(env)._elapsed_steps = state["elapsed_steps"]
         model.next_obs = ckpt["next_obs"].clone()
-    else:  # environments that cannot restore their state start fresh episodes
+        stats.episode_returns = ckpt["episodes"]["return"].numpy().copy()
+        stats.episode_lengths = ckpt["episodes"]["length"].numpy().copy()
+    else:  # environments that cannot restore their state start fresh episodes (the reset zeroes the statistics)
         obs, _ = model.envs.reset(seed=model.config.seed + model.update)
         model.next_obs = torch.as_tensor(obs)
-        episodes.returns[:], episodes.lengths[:] = 0.0, 0
+    stats.return_queue.clear()
+    stats.return_queue.extend(ckpt["episodes"]["recent"])
 
 
 def write(run_dir: Path, snapshot: dict) -> None:

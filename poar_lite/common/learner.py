@@ -25,8 +25,8 @@ import torch
 from ..encoder import is_pixel_space
 from . import checkpoints
 from .checks import check_positive_int
-from .logs import EpisodeStats, RunLog
-from .vector_env import env_kwargs_of, make_vec_env
+from .logs import RunLog
+from .vector_env import env_kwargs_of, episode_statistics, make_vec_env
 
 
 class NonFiniteLossError(FloatingPointError):
@@ -85,7 +85,9 @@ class Learner:
         self.next_obs = torch.as_tensor(obs)
         self.global_step, self.update, self.total_updates = 0, 0, None
         self.history: list[dict] = []
-        self.episodes = EpisodeStats(config.n_envs)
+        #: Gymnasium's RecordEpisodeStatistics over the envs: each env's running return and length, the recent returns
+        self.episode_stats = episode_statistics(self.envs)
+        self.finished_episodes: list[tuple[float, int]] = []  # (return, length) since the last log row
         self.last_rollout = None
         self.resumed = False  # loaded from a checkpoint: learn(total) continues towards its total, if any is left
         self.stale = None  # why this model cannot train on, after an update was interrupted half-way
@@ -153,8 +155,8 @@ class Learner:
                     raise RuntimeError("each iteration of the training loop must call log_iteration(metrics) once")
                 if bar is not None:
                     bar.update(self.config.batch_size)
-                    if self.episodes.recent:
-                        bar.set_postfix(ret=f"{np.mean(self.episodes.recent):.1f}")
+                    if self.episode_stats.return_queue:
+                        bar.set_postfix(ret=f"{np.mean(self.episode_stats.return_queue):.1f}")
                 every = self.config.checkpoint_every
                 if self.run_dir is not None and every and self.update % every == 0:
                     self.write_checkpoint(self.snapshot())
@@ -177,7 +179,7 @@ class Learner:
         """Count one iteration as done and add its row to ``history`` (and so to metrics.csv)."""
         self.update += 1
         self.global_step += self.config.batch_size
-        finished, self.episodes.finished = self.episodes.finished, []
+        finished, self.finished_episodes = self.finished_episodes, []
         row = {"global_step": self.global_step, "update": self.update, "time_s": self.elapsed_s(),
                "charts/episodic_return": float(np.mean([r for r, _ in finished])) if finished else float("nan"),
                "charts/episodes": len(finished)}

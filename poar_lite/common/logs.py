@@ -8,11 +8,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections import deque
 from pathlib import Path
-
-import numpy as np
-import torch
 
 #: our column -> CleanRL's TensorBoard tag, where they differ
 TENSORBOARD_NAMES = {"charts/sps": "charts/SPS"}
@@ -67,21 +63,3 @@ class RunLog:
     def flush(self) -> None:
         if self.writer is not None:
             self.writer.flush()
-
-
-class EpisodeStats:
-    """Each env's running episode return and length; finished episodes are collected until the next log row."""
-
-    def __init__(self, n_envs: int, keep_recent: int = 20):
-        self.returns, self.lengths = np.zeros(n_envs), np.zeros(n_envs, dtype=np.int64)
-        self.finished: list[tuple[float, int]] = []
-        self.recent: deque = deque(maxlen=keep_recent)  # for the progress bar
-
-    def add(self, rewards: torch.Tensor, ended: np.ndarray) -> None:
-        """One step of every env: ``rewards (N,)``, ``ended (N,)`` bool (terminated or truncated)."""
-        self.returns += rewards.numpy()
-        self.lengths += 1
-        for i in np.flatnonzero(ended):
-            self.finished.append((float(self.returns[i]), int(self.lengths[i])))
-            self.recent.append(float(self.returns[i]))
-            self.returns[i], self.lengths[i] = 0.0, 0
