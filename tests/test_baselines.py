@@ -68,3 +68,15 @@ def test_a_missing_package_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "sb3_contrib", None)
     with pytest.raises(ImportError, match=r"sb3-contrib.*\.\[bench\]"):
         LSTMBaseline(ENV, **TINY)
+
+
+def test_the_lstm_diagnostic_bench_writes_one_row_per_run_and_skips_finished_ones(tmp_path, capsys):
+    from poar_lite.bench import lstm
+
+    out = tmp_path / "lstm.jsonl"
+    lstm.main(["--steps", "256", "--seeds", "0", "--out", str(out)])
+    first = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["peer"] for r in first] == ["ppo", "ppo-lstm"] and all(np.isfinite(r["greedy"]) for r in first)
+    lstm.main(["--steps", "256", "--seeds", "0", "--out", str(out)])
+    assert len(out.read_text().splitlines()) == 2
+    assert "| ppo-lstm | 1 |" in capsys.readouterr().out
