@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+import torch
 
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("sb3_contrib")
@@ -70,13 +71,16 @@ def test_a_missing_package_names_the_extra(monkeypatch):
         LSTMBaseline(ENV, **TINY)
 
 
-def test_the_lstm_diagnostic_bench_writes_one_row_per_run_and_skips_finished_ones(tmp_path, capsys):
-    from poar_lite.bench import lstm
 
-    out = tmp_path / "lstm.jsonl"
-    lstm.main(["--steps", "256", "--seeds", "0", "--out", str(out)])
-    first = [json.loads(line) for line in out.read_text().splitlines()]
-    assert [r["peer"] for r in first] == ["ppo", "ppo-lstm"] and all(np.isfinite(r["greedy"]) for r in first)
-    lstm.main(["--steps", "256", "--seeds", "0", "--out", str(out)])
-    assert len(out.read_text().splitlines()) == 2
-    assert "| ppo-lstm | 1 |" in capsys.readouterr().out
+@pytest.mark.parametrize("shared_lstm", [False, True])
+def test_the_value_loss_trains_ppo_lstms_cnn_unless_the_lstm_is_shared(shared_lstm):
+    """sb3-contrib detaches the value head from a shared LSTM; with one LSTM per head (our default) the value's
+    gradient reaches the CNN, as in our PPO."""
+    model = LSTMBaseline(ENV, n_steps=16, n_minibatches=2, lstm_hidden=8, shared_lstm=shared_lstm, **TINY)
+    policy = model.model.policy
+    obs = torch.as_tensor(model.model.get_env().reset(), dtype=torch.float32)  # (2, 3, 36, 36): SB3's channels first
+    hidden = torch.zeros(1, len(obs), 8)
+    policy.predict_values(obs, (hidden, hidden), torch.ones(len(obs))).sum().backward()
+    cnn = [p.grad for p in policy.features_extractor.parameters()]
+    reached = any(g is not None and bool(g.abs().sum() > 0) for g in cnn)
+    assert reached == (not shared_lstm)

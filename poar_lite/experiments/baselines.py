@@ -12,7 +12,8 @@ train in the grid like our methods (``methods.py``: ``a2c-pixels``, ``ppo-lstm-p
   resumed baseline does not match an uninterrupted run bit for bit.
 
 The network: our ``PixelEncoder`` (state_dim 256) as SB3's features extractor, a ReLU, then (PPO-LSTM only) an LSTM
-of 256 units, then policy and value heads of one hidden layer of 64 ReLUs, as our pixel PPO's heads.
+of 256 units under each head, then policy and value heads of one hidden layer of 64 ReLUs, as our pixel PPO's heads.
+The CNN is shared by both heads, so that the value loss trains it too, as in our PPO (see ``LSTMConfig``).
 """
 from __future__ import annotations
 
@@ -113,7 +114,7 @@ class A2CConfig(SB3Config):
 
 @dataclass
 class LSTMConfig(SB3Config):
-    """Our PPO's settings (8 envs x 128 steps, 4 epochs of 4 minibatches, lr 2.5e-4 decaying, clip 0.2) with an LSTM
+    """Our PPO's settings (8 envs x 128 steps, 4 epochs of 4 minibatches, lr 2.5e-4 decaying, clip 0.2) with LSTMs
     of ``lstm_hidden`` units between the CNN and the heads."""
 
     n_steps: int = 128
@@ -123,6 +124,10 @@ class LSTMConfig(SB3Config):
     gae_lambda: float = 0.95
     clip_coef: float = 0.2
     lstm_hidden: int = 256
+    shared_lstm: bool = False
+    """one LSTM under both heads (True), or one each (sb3-contrib's default). sb3-contrib's shared LSTM detaches
+    the value head from it: the value loss then trains neither the LSTM nor the CNN beneath, which is most of what
+    trains our pixel PPO's CNN (notebook 09 shows what that did)."""
 
 
 class SB3Baseline:
@@ -298,8 +303,8 @@ class LSTMBaseline(SB3Baseline):
 
     def build(self, envs):
         c = self.config
-        # one LSTM under both heads, as stable-baselines' CnnLstmPolicy (the paper's PPO-LSTM) had it
-        kwargs = dict(self.policy_kwargs(), lstm_hidden_size=c.lstm_hidden, shared_lstm=True, enable_critic_lstm=False)
+        kwargs = dict(self.policy_kwargs(), lstm_hidden_size=c.lstm_hidden, shared_lstm=c.shared_lstm,
+                      enable_critic_lstm=not c.shared_lstm)
         return _sb3("RecurrentPPO")("CnnLstmPolicy", envs, learning_rate=self.learning_rate(), n_steps=c.n_steps,
                                     batch_size=c.n_envs * c.n_steps // c.n_minibatches, n_epochs=c.n_epochs,
                                     gamma=c.gamma, gae_lambda=c.gae_lambda, clip_range=c.clip_coef,
