@@ -71,7 +71,6 @@ def test_a_missing_package_names_the_extra(monkeypatch):
         LSTMBaseline(ENV, **TINY)
 
 
-
 @pytest.mark.parametrize("shared_lstm", [False, True])
 def test_the_value_loss_trains_ppo_lstms_cnn_unless_the_lstm_is_shared(shared_lstm):
     """sb3-contrib detaches the value head from a shared LSTM; with one LSTM per head (our default) the value's

@@ -4,8 +4,8 @@ scores the solved notebooks full marks and the release zero.
 Each side runs in a copy of the course (``nbgrader_config.py`` and ``notebooks/``) in a temporary folder, the two
 autogradings at the same time. ``tests/test_exercises.py`` checks each check against wrong answers.
 
-Every notebook is graded, but each is submitted cut after its last graded cell (students may delete ungraded cells;
-nbgrader grades what is there and restores nothing it needs). What follows the last check is the notebooks' long
+Every notebook is graded, but each is submitted cut after its last graded cell (students may delete cells that grade
+nothing; nbgrader grades the graded cells it finds). What follows the last check is the notebooks' long
 training demos, which grade nothing and which nbval already runs in full; cutting them makes the two autogradings of
 the whole course a few minutes instead of ~25. Notebook 00 is submitted whole, as a witness that an uncut submission
 grades the same. ``POAR_LITE_GRADE_WHOLE=1`` submits every notebook whole; ``POAR_LITE_GRADE_ONLY="0[01]_*"`` grades
@@ -58,15 +58,13 @@ def release(root: Path) -> Path:
     return released
 
 
-def cut_after_last_grade(path: Path) -> int:
-    """Drop the cells after the notebook's last graded cell, in place; returns how many were dropped."""
+def cut_after_last_grade(path: Path) -> None:
+    """Drop the cells after the notebook's last graded cell, in place."""
     nb = nbformat.read(path, as_version=4)
     graded = [i for i, cell in enumerate(nb.cells) if cell.metadata.get("nbgrader", {}).get("grade")]
     assert graded, f"{path.name} has no graded cell"
-    dropped = len(nb.cells) - graded[-1] - 1
     nb.cells = nb.cells[: graded[-1] + 1]
     nbformat.write(nb, path)
-    return dropped
 
 
 def submit(root: Path, student: str, notebooks: Path) -> None:
