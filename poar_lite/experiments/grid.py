@@ -35,6 +35,7 @@ from pathlib import Path
 from .cluster import BACKENDS, parallel_backend
 from .paper import EXPERIMENTS, EXTRA_EXPERIMENTS
 from .spec import ENVS, RunSpec
+from .sweep import SWEEP_EXPERIMENTS
 
 RESULT_FILES = ("metrics.csv", "summary.json", "config.json", "state_graph.npz")
 
@@ -146,7 +147,7 @@ def run_grid(specs: list[RunSpec], grid: Grid, jobs: int = 2, progress_bar: bool
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m poar_lite grid", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--experiment", action="append", choices=list(EXPERIMENTS) + list(EXTRA_EXPERIMENTS),
+    parser.add_argument("--experiment", action="append", choices=list(EXPERIMENTS) + list(EXTRA_EXPERIMENTS) + list(SWEEP_EXPERIMENTS),
                         help=f"experiment to run (repeatable); default: {' '.join(EXPERIMENTS)}")
     parser.add_argument("--env", action="append", choices=list(ENVS), help="only runs on this env (repeatable)")
     parser.add_argument("--method", action="append", help="only runs of this method (repeatable)")
@@ -165,7 +166,7 @@ def main(argv=None) -> int:
         parser.error("--jobs and --threads must be >= 1")
     # a run that two experiments share (equal specs: the experiment's name is not compared) is trained once
     specs = list(dict.fromkeys(spec for name in (args.experiment or EXPERIMENTS)
-                               for spec in {**EXPERIMENTS, **EXTRA_EXPERIMENTS}[name](args.seeds)))
+                               for spec in {**EXPERIMENTS, **EXTRA_EXPERIMENTS, **SWEEP_EXPERIMENTS}[name](args.seeds)))
     if args.env:
         specs = [spec for spec in specs if spec.env in args.env]
     if args.method:

@@ -68,7 +68,16 @@ class RunSpec:
         per_step = SECONDS_PER_STEP[family]
         if self.env == "ArmButton" and self.method != "ppo-gt":
             per_step += ARM_RENDER_SECONDS_PER_STEP
-        return self.steps * per_step + (DECOUPLED_PRETRAIN_SECONDS if family == "decoupled" else 0)
+        pretrain = DECOUPLED_PRETRAIN_SECONDS if family == "decoupled" else 0
+        return self.steps * per_step * self.intensity_factor + pretrain
+
+    @property
+    def intensity_factor(self) -> float:
+        """How much more than the paper's 4 epochs x 4 minibatches an update costs: about a fifth of a pixel run is
+        the rollout, the rest grows with the epochs and a little with the minibatch count (measured on pixel PPO)."""
+        config = dict(self.config)
+        epochs, minibatches = config.get("n_epochs", 4), config.get("n_minibatches", 4)
+        return 0.2 + 0.8 * epochs / 4 * (1 + (minibatches - 4) / 100)
 
     def command(self) -> str:
         """The ``python -m poar_lite train`` command that trains this run alone."""
