@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..metrics import curve_regret, learning_curve
+from .palette import EXPERT_COLOR, METHOD_COLORS, color_of
 
 #: the full-length runs: data/results of a clone, or where POAR_LITE_RESULTS points (an install from git or a wheel
 #: does not carry them: they are several MB)
@@ -41,6 +42,8 @@ class Run:
     returns: np.ndarray
     """(K,) mean return of the episodes that ended in that update (NaN: none ended)"""
     folder: Path
+    seconds: np.ndarray | None = None
+    """(K,) wall-clock seconds of training at the end of each update (as logged: a resumed run's clock goes on)"""
 
     def curve(self, budget: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """The learning curve without NaNs, cut at ``budget`` steps: ``(steps, returns)``."""
@@ -49,6 +52,11 @@ class Run:
     def regret(self, budget: int | None = None) -> float:
         """Policy regret of this run's curve up to ``budget`` steps (NaN with fewer than two points)."""
         return curve_regret(self.steps, self.returns, self.summary["expert_return"], budget)
+
+    def regret_in_time(self, seconds: float) -> float:
+        """Policy regret over the first ``seconds`` of wall-clock training, integrated over seconds instead of
+        steps: a method whose updates cost more sees fewer steps in the same time."""
+        return curve_regret(self.seconds, self.returns, self.summary["expert_return"], seconds)
 
 
 def load_runs(root: str | Path = RESULTS) -> list[Run]:
@@ -66,7 +74,8 @@ def load_runs(root: str | Path = RESULTS) -> list[Run]:
         runs.append(Run(env=folder.parent.parent.name, label=folder.parent.name, seed=int(folder.name[4:]),
                         summary=json.loads(summary_path.read_text()),
                         steps=np.array([float(r["global_step"]) for r in rows]),
-                        returns=np.array([float(r["charts/episodic_return"]) for r in rows]), folder=folder))
+                        returns=np.array([float(r["charts/episodic_return"]) for r in rows]), folder=folder,
+                        seconds=np.array([float(r.get("time_s") or "nan") for r in rows])))
     return runs
 
 
@@ -135,11 +144,13 @@ def plot_curves(ax, runs: list[Run], env: str, labels: list[str], budget: int | 
     target = None
     for label, chosen in by_label(runs, env, labels):
         steps, mean, std = mean_curve(chosen, budget=budget)
-        line, = ax.plot(steps, mean, label=f"{label} ({len(chosen)})")
+        variant = label not in METHOD_COLORS  # a variant takes its method's colour, dashed
+        line, = ax.plot(steps, mean, color=color_of(label), ls="--" if variant else "-",
+                        label=f"{label} ({len(chosen)})")
         ax.fill_between(steps, mean - std, mean + std, color=line.get_color(), alpha=0.2, linewidth=0)
         target = chosen[0].summary["expert_return"]
     if target is not None:
-        ax.axhline(target, ls="--", color="grey", lw=1, label="scripted expert")
+        ax.axhline(target, ls=":", color=EXPERT_COLOR, lw=1, label="scripted expert")
     ax.set_xlabel("environment steps")
     ax.set_ylabel("episode return")
     ax.set_title(title or env, fontsize=10)
@@ -188,8 +199,13 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from .tiers import report
+
     figures = Path(args.figures or Path(args.root) / "figures")
     figures.mkdir(parents=True, exist_ok=True)
+    tiers = report(runs, figures)
+    if tiers:
+        print(tiers + "\n")
     envs = [env for env in ("MobileRobot-fixed", "OmniRobotCircle") if any(run.env == env for run in runs)]
     if envs:
         fig, axes = plt.subplots(1, len(envs), figsize=(6 * len(envs), 3.8), squeeze=False)

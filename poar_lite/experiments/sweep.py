@@ -60,3 +60,8 @@ def sweep_ppo_pixels(seeds=None) -> list[RunSpec]:
 
 
 SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_pixels": sweep_ppo_pixels}
+
+#: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
+TUNED: dict = {}
+#: further tuned rows that the headline reports (POAR's and decoupled's, on PPO's tuned update)
+TUNED_LABELS: tuple = ()

@@ -1,0 +1,238 @@
+"""The two tiers of results side by side: the paper's settings, and each method tuned by the sweep (``sweep.py``).
+
+Every regret here is normalised per task by the mean regret of the paper-tier pixel PPO (``ppo-pixels``) over
+the same budget, as in every other table of the course. The headline rows read only ``TUNED_SEEDS``: the sweep's
+seeds picked the settings and are never reported. Aggregates are ``poar_lite.aggregate``'s: the interquartile
+mean with a 95% stratified bootstrap interval, and the probability that a run of the row has lower regret than a
+run of tuned pixel PPO on the same task, with its interval.
+
+*Equal samples* integrates regret over the first 100k env steps. *Equal wall-clock* integrates it over the first
+W seconds of training, W per task the shortest median run time among the rows compared, so that every row has
+data up to W; a method whose updates cost more has then seen fewer steps. The times are the grid's, two runs side
+by side on two cores with one torch thread each.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import aggregate
+from .results import Run, select
+from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, TOLERANCE, TUNED, TUNED_LABELS,
+                    TUNED_SEEDS, update_label)
+
+REFERENCE = "ppo-pixels"
+
+
+def _runs(runs: list[Run], env: str, label: str, seeds) -> list[Run]:
+    return [run for run in select(runs, env, label) if seeds is None or run.seed in seeds]
+
+
+def normalised_regrets(runs: list[Run], env: str, label: str, seeds=TUNED_SEEDS, reference: str = REFERENCE,
+                       reference_seeds=TUNED_SEEDS, budget: int | None = None,
+                       seconds: float | None = None) -> np.ndarray:
+    """``(n,)``: each run's regret over ``budget`` steps (or over ``seconds`` of wall-clock) divided by the mean of
+    ``reference``'s over the same budget."""
+    def regret(run):
+        return run.regret_in_time(seconds) if seconds is not None else run.regret(budget)
+
+    ref = [regret(run) for run in _runs(runs, env, reference, reference_seeds)]
+    if not ref:
+        raise ValueError(f"no {reference!r} runs on {env} to normalise by")
+    return np.array([regret(run) for run in _runs(runs, env, label, seeds)]) / float(np.mean(ref))
+
+
+def scores(runs: list[Run], label: str, tasks=SWEEP_ENVS, **kwargs) -> dict[str, np.ndarray]:
+    """``{task: normalised regrets}`` of ``label`` on every task that has runs of it."""
+    out = {task: normalised_regrets(runs, task, label, **kwargs) for task in tasks}
+    return {task: values for task, values in out.items() if len(values)}
+
+
+def wall_clock_budget(runs: list[Run], env: str, labels, seeds=TUNED_SEEDS) -> float:
+    """The shortest median wall time (seconds) among ``labels`` on ``env``: every one of them has data up to it."""
+    medians = [np.median([run.seconds[-1] for run in _runs(runs, env, label, seeds)]) for label in labels
+               if _runs(runs, env, label, seeds)]
+    return float(min(medians))
+
+
+@dataclass
+class TierRow:
+    """One method of one tier, over the tasks it has runs on."""
+
+    label: str
+    tier: str
+    seeds: dict
+    iqm: float
+    iqm_ci: tuple
+    p_better: float
+    """P(a run of this row has lower regret than one of tuned pixel PPO), averaged over tasks"""
+    p_ci: tuple
+
+    @property
+    def told_apart(self) -> bool:
+        """Whether the interval of P(better) excludes 0.5, the only case in which the course says one is faster."""
+        return not self.p_ci[0] <= 0.5 <= self.p_ci[1]
+
+
+def tier_rows(runs: list[Run], rows: list[tuple[str, str]], versus: str, tasks=SWEEP_ENVS, seconds=None,
+              reps: int = 2000) -> list[TierRow]:
+    """``rows``: ``(tier, label)`` pairs; ``versus``: the label every row's P(better) is taken against.
+    ``seconds``: ``{task: W}`` for regret at equal wall-clock (``wall_clock_budget``); None: at equal samples."""
+    def task_scores(label):
+        out = {}
+        for task in tasks:
+            kwargs = {"seconds": seconds[task]} if seconds else {}
+            values = normalised_regrets(runs, task, label, **kwargs)
+            if len(values):
+                out[task] = values
+        return out
+
+    base = task_scores(versus)
+    out = []
+    for tier, label in rows:
+        chosen = task_scores(label)
+        if not chosen:
+            continue
+        p, p_ci = (aggregate.probability_of_improvement(chosen, base),
+                   aggregate.improvement_ci(chosen, base, reps=reps)) if base else (math.nan, (math.nan, math.nan))
+        out.append(TierRow(label, tier, {task: len(v) for task, v in chosen.items()}, aggregate.iqm(chosen),
+                           aggregate.stratified_bootstrap_ci(chosen, reps=reps), p, p_ci))
+    return out
+
+
+def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pixel PPO") -> str:
+    lines = [f"**{title}**", ""] if title else []
+    lines += [f"| tier | method | seeds per task | IQM regret [95% CI] | P(better than {versus}) [95% CI] |",
+              "|---|---|---|---|---|"]
+    for r in rows:
+        seeds = ", ".join(str(n) for n in r.seeds.values())
+        lines.append(f"| {r.tier} | {r.label} | {seeds} | {r.iqm:.3f} [{r.iqm_ci[0]:.3f}, {r.iqm_ci[1]:.3f}] | "
+                     f"{r.p_better:.2f} [{r.p_ci[0]:.2f}, {r.p_ci[1]:.2f}] |")
+    return "\n".join(lines)
+
+
+# -- the sweep -----------------------------------------------------------------------------------------------------
+@dataclass
+class SweepRow:
+    """One setting of a sweep: its mean normalised regret per task and overall, and its mean wall time."""
+
+    label: str
+    setting: tuple
+    regret: dict
+    mean_regret: float
+    wall_s: float
+    seeds: int
+
+
+def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEEP_ENVS,
+               label_of=update_label) -> list[SweepRow]:
+    """Every setting of ``grid`` that has runs on all ``tasks``, normalised by the sweep's own paper-setting pixel
+    PPO on the same seeds."""
+    reference = update_label("ppo-pixels", *PAPER_UPDATE)
+    out = []
+    for setting in grid:
+        label = label_of(method, *setting)
+        per_task, walls, n = {}, [], []
+        for task in tasks:
+            chosen = _runs(runs, task, label, seeds)
+            if not chosen or not _runs(runs, task, reference, seeds):
+                break
+            per_task[task] = float(np.mean(normalised_regrets(runs, task, label, seeds, reference, seeds)))
+            walls += [run.seconds[-1] for run in chosen]
+            n.append(len(chosen))
+        else:
+            out.append(SweepRow(label, tuple(setting), per_task, float(np.mean(list(per_task.values()))),
+                                float(np.mean(walls)), min(n)))
+    return out
+
+
+def pick(rows: list[SweepRow], tolerance: float = TOLERANCE) -> SweepRow:
+    """The cheapest setting (mean wall time) whose mean regret is within ``tolerance`` of the best one's."""
+    if not rows:
+        raise ValueError("no sweep rows to pick from: train the sweep first (python -m poar_lite grid "
+                         "--experiment sweep_ppo_gt ...)")
+    best = min(row.mean_regret for row in rows)
+    good = [row for row in rows if row.mean_regret <= best + tolerance * abs(best)]
+    return min(good, key=lambda row: row.wall_s)
+
+
+def sweep_markdown(rows: list[SweepRow], title: str = "") -> str:
+    picked = pick(rows) if rows else None
+    tasks = list(rows[0].regret) if rows else []
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | wall s | seeds |",
+              "|---|" + "---|" * (len(tasks) + 3)]
+    for row in sorted(rows, key=lambda r: r.mean_regret):
+        mark = " **(picked)**" if row is picked else ""
+        values = " | ".join(f"{row.regret[t]:.3f}" for t in tasks)
+        lines.append(f"| {row.setting[0]} x {row.setting[1]}, {row.setting[2]:g}{mark} | {values} | "
+                     f"{row.mean_regret:.3f} | {row.wall_s:.0f} | {row.seeds} |")
+    return "\n".join(lines)
+
+
+# -- the report (``python -m poar_lite results``) -------------------------------------------------------------------
+def headline(runs: list[Run]) -> list[tuple[str, str]]:
+    """The headline rows that have runs: ``(tier, label)``, the paper's tier first."""
+    rows = [("paper", "ppo-pixels"), ("paper", "ppo-gt")]
+    rows += [("tuned", update_label(method, *setting)) for method, setting in TUNED.items()]
+    rows += [("tuned", label) for label in TUNED_LABELS]
+    present = {(run.env, run.label) for run in runs if run.seed in TUNED_SEEDS}
+    return [(tier, label) for tier, label in rows if any((task, label) in present for task in SWEEP_ENVS)]
+
+
+def versus_label() -> str | None:
+    """Tuned pixel PPO's label, every headline row's peer (None until the sweep has picked it)."""
+    return update_label("ppo-pixels", *TUNED["ppo-pixels"]) if "ppo-pixels" in TUNED else None
+
+
+def report(runs: list[Run], figures=None, reps: int = 2000) -> str:
+    """The sweeps' tables, both tiers at equal samples and at equal wall-clock, and (with ``figures``, a folder)
+    the performance-profile figure; returns the Markdown."""
+    parts = []
+    for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID)):
+        rows = sweep_rows(runs, method, grid)
+        if rows:
+            parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
+                                              "task / the paper-setting pixel PPO of the same seeds"))
+    rows = headline(runs)
+    versus = versus_label()
+    if rows and any(label == versus for _, label in rows):
+        parts.append(tier_markdown(tier_rows(runs, rows, versus, reps=reps),
+                                   "Both tiers at equal samples (100k steps), reaching and circling pooled"))
+        labels = [label for _, label in rows]
+        seconds = {task: wall_clock_budget(runs, task, labels) for task in SWEEP_ENVS}
+        when = ", ".join(f"{task} {value:.0f} s" for task, value in seconds.items())
+        parts.append(tier_markdown(tier_rows(runs, rows, versus, seconds=seconds, reps=reps),
+                                   f"Both tiers at equal wall-clock ({when})"))
+        if figures is not None:
+            parts.append(f"figure: {profile_figure(runs, rows, figures)}")
+    return "\n\n".join(parts)
+
+
+def profile_figure(runs: list[Run], rows: list[tuple[str, str]], folder) -> str:
+    """Performance profiles (fraction of runs with normalised regret <= tau) with 95% bands, one line per row."""
+    import matplotlib.pyplot as plt
+    from pathlib import Path
+
+    from .palette import color_of
+
+    taus = np.linspace(0, 2, 81)
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for tier, label in rows:
+        chosen = scores(runs, label)
+        low, high = aggregate.profile_ci(chosen, taus, reps=500)
+        color = color_of(label)
+        ax.plot(taus, aggregate.performance_profile(chosen, taus), color=color,
+                ls="-" if tier == "tuned" else "--", label=f"{label} ({tier})")
+        ax.fill_between(taus, low, high, color=color, alpha=0.15, linewidth=0)
+    ax.set_xlabel("normalised policy regret tau (1 = paper-setting pixel PPO)")
+    ax.set_ylabel("fraction of runs with regret <= tau")
+    ax.set_title("Performance profiles, reaching and circling, 10 seeds", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    path = Path(folder) / "tiers_profile.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return str(path)

@@ -1,0 +1,71 @@
+"""The tuned tier: the sweep's specs, its table and pick, the headline rows at equal samples and equal wall-clock
+(``experiments/sweep.py``, ``experiments/tiers.py``), on made-up runs whose regrets are known."""
+import numpy as np
+import pytest
+
+from poar_lite import method_config
+from poar_lite.experiments import sweep, tiers
+from poar_lite.experiments.results import Run
+
+STEPS = np.arange(1, 101) * 1000.0
+
+
+def _run(env, label, seed, level, seconds_per_step=0.001):
+    """A learning curve whose gap to an expert at 1 closes linearly from ``level`` at step 0 to 0 at 100k steps:
+    regret about level x 50k steps."""
+    return Run(env, label, seed, {"expert_return": 1.0}, STEPS, 1.0 - level * (1 - STEPS / 1e5), None,
+               seconds=STEPS * seconds_per_step)
+
+
+def test_sweeps_hold_only_held_out_seeds_and_valid_configs():
+    specs = sweep.sweep_ppo_gt() + sweep.sweep_ppo_pixels()
+    assert {spec.seed for spec in specs} == set(sweep.SWEEP_SEEDS)
+    assert not set(sweep.SWEEP_SEEDS) & set(sweep.TUNED_SEEDS)
+    assert len({spec.key for spec in specs}) == len(specs)
+    for spec in specs:
+        config = method_config(spec.method, **spec.overrides)
+        assert spec.label == sweep.update_label(spec.method, config.n_epochs, config.n_minibatches,
+                                                config.learning_rate)
+    # more epochs cost more in the grid's estimate
+    by_label = {spec.label: spec for spec in specs}
+    assert by_label["ppo-pixels_e10m8_lr0.00025"].cost > 2 * by_label["ppo-pixels_e4m4_lr0.00025"].cost
+
+
+def test_sweep_rows_normalise_by_the_sweeps_own_paper_setting_and_pick_the_cheapest_good_one():
+    paper = sweep.update_label("ppo-pixels", *sweep.PAPER_UPDATE)
+    grid = [sweep.PAPER_UPDATE, (10, 8, 2.5e-4), (10, 32, 2.5e-4)]
+    levels = {paper: 0.5, "ppo-pixels_e10m8_lr0.00025": 0.2, "ppo-pixels_e10m32_lr0.00025": 0.195}
+    cost = {paper: 0.001, "ppo-pixels_e10m8_lr0.00025": 0.002, "ppo-pixels_e10m32_lr0.00025": 0.003}
+    runs = [_run(env, label, seed, level, cost[label]) for env in sweep.SWEEP_ENVS for label, level in levels.items()
+            for seed in sweep.SWEEP_SEEDS]
+    runs += [_run(env, paper, 0, 5.0) for env in sweep.SWEEP_ENVS]  # a reported seed: never read by the sweep
+    rows = tiers.sweep_rows(runs, "ppo-pixels", grid)
+    assert [row.mean_regret for row in rows] == pytest.approx([1.0, 0.4, 0.39])
+    assert tiers.pick(rows).label == "ppo-pixels_e10m8_lr0.00025"  # within 5% of the best, and cheaper
+    assert tiers.pick(rows, tolerance=0.0).label == "ppo-pixels_e10m32_lr0.00025"
+    assert "**(picked)**" in tiers.sweep_markdown(rows)
+    with pytest.raises(ValueError, match="train the sweep"):
+        tiers.pick([])
+
+
+def test_tier_rows_at_equal_samples_and_equal_wall_clock():
+    runs = []
+    for env in sweep.SWEEP_ENVS:
+        for seed in sweep.TUNED_SEEDS:
+            runs.append(_run(env, "ppo-pixels", seed, 0.5 + 0.01 * seed))
+            runs.append(_run(env, "tuned", seed, 0.2 + 0.01 * seed, seconds_per_step=0.002))
+            runs.append(_run(env, "same", seed, 0.2 + 0.01 * seed, seconds_per_step=0.002))
+        runs.append(_run(env, "tuned", 100, 9.0))  # a sweep seed: not in the headline
+    rows = {r.label: r for r in tiers.tier_rows(runs, [("paper", "ppo-pixels"), ("tuned", "tuned"),
+                                                        ("tuned", "same")], versus="tuned", reps=200)}
+    assert rows["tuned"].seeds == {env: 10 for env in sweep.SWEEP_ENVS}
+    assert rows["tuned"].iqm == pytest.approx(np.mean(0.2 + 0.01 * np.arange(3, 7)) / np.mean(0.5 + 0.01 * np.arange(10)))
+    assert rows["ppo-pixels"].p_better == 0.0 and rows["ppo-pixels"].told_apart
+    assert rows["same"].p_better == pytest.approx(0.5) and not rows["same"].told_apart
+    budget = {env: tiers.wall_clock_budget(runs, env, ["ppo-pixels", "tuned"]) for env in sweep.SWEEP_ENVS}
+    assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper run's full length
+    timed = {r.label: r for r in tiers.tier_rows(runs, [("tuned", "tuned")], versus="tuned", seconds=budget, reps=50)}
+    # in 100 s the costlier run sees only its first 50k steps, where its gap is widest: its mean gap over that
+    # time is 3/4 of its first level against the reference's 1/2 over its whole run, so 1.5 times the ratio
+    assert timed["tuned"].iqm == pytest.approx(rows["tuned"].iqm * 1.5, rel=0.02)
+    assert "| tuned | tuned | 10, 10 |" in tiers.tier_markdown(list(rows.values()))
