@@ -171,6 +171,12 @@ class Rollout:
     terminated: torch.Tensor  # (T, N) bool: it really ended (no bootstrap)
     last_value: torch.Tensor  # (N,): V(obs[T]), where the rollout was cut
     ground_truth: torch.Tensor | None = None  # (T, N, G): the world's coordinates at frame t + 1
+    final_values: torch.Tensor | None = None  # (T, N): V(final obs) where the time limit cut the episode, else 0
+
+    @property
+    def truncated(self) -> torch.Tensor:
+        """(T, N) bool: the time limit cut the episode at step t (an ending that is not a termination)."""
+        return self.done & ~self.terminated
 
     def flat(self, advantages: torch.Tensor, returns: torch.Tensor) -> dict[str, torch.Tensor]:
         """The per-transition tensors as rows ``(T N, ...)``: row ``t N + i`` is env i at step t."""
@@ -199,14 +205,22 @@ def gae(rewards, values, done, last_value, gamma: float, lam: float):
 
 
 # -- the clipped losses --------------------------------------------------------------------------------------------
+def clipped_surrogate(ratio, advantages, clip_coef: float):
+    """The per-sample policy loss of L^CLIP, ``(B,)``: max(-A rho, -A clip(rho, 1 - eps, 1 + eps)), the clipped
+    objective with its sign turned (a loss to minimise)."""
+    return torch.max(-advantages * ratio, -advantages * ratio.clamp(1 - clip_coef, 1 + clip_coef))
+
+
 def clipped_losses(logits, value, actions, old_logprobs, old_values, advantages, returns, clip_coef: float = 0.2,
-                   norm_adv: bool = True, clip_value: bool = True) -> dict[str, torch.Tensor]:
+                   norm_adv: bool = True, clip_value: bool = True,
+                   surrogate=clipped_surrogate) -> dict[str, torch.Tensor]:
     """PPO's terms on a minibatch of B transitions: logits ``(B, n_actions)``, the rest ``(B,)``.
 
     With the ratio rho = pi(a|o) / pi_old(a|o) and advantages A (normalised over the minibatch if ``norm_adv``):
     ``policy_loss`` L^CLIP = mean max(-A rho, -A clip(rho, 1 - eps, 1 + eps)); ``value_loss`` L^VF =
     0.5 mean (V - R)^2 (the larger of that and the same around V_old clipped to +-eps if ``clip_value``); ``entropy``
     S = mean entropy of pi. Diagnostics, without gradient: ``approx_kl`` (mean (rho - 1) - log rho), ``clipfrac``.
+    ``surrogate(ratio, advantages, clip_coef) -> (B,)``: the per-sample policy loss (default ``clipped_surrogate``).
     """
     logp_all = torch.log_softmax(logits, -1)
     logprobs = logp_all.gather(1, actions[:, None]).squeeze(1)
@@ -215,7 +229,7 @@ def clipped_losses(logits, value, actions, old_logprobs, old_values, advantages,
     ratio = log_ratio.exp()
     if norm_adv:
         advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
-    policy_loss = torch.max(-advantages * ratio, -advantages * ratio.clamp(1 - clip_coef, 1 + clip_coef)).mean()
+    policy_loss = surrogate(ratio, advantages, clip_coef).mean()
     if clip_value:
         clipped = old_values + (value - old_values).clamp(-clip_coef, clip_coef)
         value_loss = 0.5 * torch.max((value - returns) ** 2, (clipped - returns) ** 2).mean()
@@ -237,7 +251,12 @@ def mean_metrics(logs: list[dict], batch: dict) -> dict:
 
 
 class PPO(Learner):
-    """PPO with Stable-Baselines3's API: ``PPO(env_id, config).learn(steps)``, ``predict``, ``save``, ``load``."""
+    """PPO with Stable-Baselines3's API: ``PPO(env_id, config).learn(steps)``, ``predict``, ``save``, ``load``.
+
+    Two public methods are there to be overridden by a subclass, so that your own GAE and objective train the
+    agent: ``advantages(rollout)`` (the advantage estimates and returns) and ``surrogate(ratio, advantages)`` (the
+    per-sample policy loss). POAR and the decoupled baseline inherit both.
+    """
 
     algorithm = "ppo"
     config_class = PPOConfig
@@ -261,6 +280,7 @@ class PPO(Learner):
                           dtype=torch.uint8 if self.pixels else torch.float32)
         actions, logprobs = torch.empty((T, N), dtype=torch.long), torch.empty((T, N))
         rewards, values, env_rewards = torch.empty((T, N)), torch.empty((T, N)), torch.empty((T, N))
+        final_values = torch.empty((T, N))
         done, terminated = torch.empty((T, N), dtype=torch.bool), torch.empty((T, N), dtype=torch.bool)
         ground_truth = []
         obs[0] = self.next_obs
@@ -271,10 +291,12 @@ class PPO(Learner):
             env_rewards[t] = reward = torch.as_tensor(reward, dtype=torch.float32)
             self.finished_episodes += finished_episodes(infos)
             rewards[t] = reward
+            final_values[t] = 0.0
             cut = np.flatnonzero(trunc & ~term)
             if len(cut):  # the time limit: bootstrap from the episode's true last observation
                 final = torch.as_tensor(np.stack(infos["final_obs"][cut]))
-                rewards[t, cut] += (cfg.gamma * self.agent(final.to(device))[1]).cpu()
+                final_values[t, cut] = self.agent(final.to(device))[1].cpu()
+                rewards[t, cut] += cfg.gamma * final_values[t, cut]
             done[t], terminated[t] = torch.as_tensor(np.logical_or(term, trunc)), torch.as_tensor(term)
             obs[t + 1] = torch.as_tensor(next_obs)
             if "ground_truth" in infos:
@@ -282,14 +304,26 @@ class PPO(Learner):
         self.next_obs = obs[T].clone()
         return Rollout(obs, actions, logprobs, values, env_rewards, rewards, done, terminated,
                        last_value=self.agent(obs[T].to(device))[1].cpu(),
-                       ground_truth=torch.as_tensor(np.stack(ground_truth)) if len(ground_truth) == T else None)
+                       ground_truth=torch.as_tensor(np.stack(ground_truth)) if len(ground_truth) == T else None,
+                       final_values=final_values)
+
+    def advantages(self, rollout: Rollout) -> tuple[torch.Tensor, torch.Tensor]:
+        """GAE's advantages and returns, ``(T, N)`` each, from the rollout (``gae``; override to use your own)."""
+        cfg = self.config
+        return gae(rollout.rewards, rollout.values, rollout.done, rollout.last_value, cfg.gamma, cfg.gae_lambda)
+
+    def surrogate(self, ratio: torch.Tensor, advantages: torch.Tensor) -> torch.Tensor:
+        """The per-sample policy loss ``(B,)`` from the ratios and (normalised) advantages ``(B,)`` of a minibatch
+        (``clipped_surrogate``; override to use your own)."""
+        return clipped_surrogate(ratio, advantages, self.config.clip_coef)
 
     def loss(self, logits, value, batch: dict, index: torch.Tensor):
         """L = L^CLIP + c_v L^VF - c_e S on the rows ``index`` of the flattened rollout; returns (L, metrics)."""
         cfg, index = self.config, index.to(batch["actions"].device)
         terms = clipped_losses(logits, value, batch["actions"][index], batch["logprobs"][index],
                                batch["values"][index], batch["advantages"][index], batch["returns"][index],
-                               cfg.clip_coef, cfg.norm_adv, cfg.clip_value_loss)
+                               cfg.clip_coef, cfg.norm_adv, cfg.clip_value_loss,
+                               surrogate=lambda ratio, advantages, _: self.surrogate(ratio, advantages))
         loss = terms["policy_loss"] + cfg.vf_coef * terms["value_loss"] - cfg.ent_coef * terms["entropy"]
         return loss, {f"losses/{name}": term.item() for name, term in terms.items()}
 
@@ -320,8 +354,7 @@ class PPO(Learner):
         start = time.perf_counter()
         self.last_rollout = rollout = self.collect_rollout()  # callbacks (the state graph) may look at it
         collected = time.perf_counter()
-        advantages, returns = gae(rollout.rewards, rollout.values, rollout.done, rollout.last_value, cfg.gamma,
-                                  cfg.gae_lambda)
+        advantages, returns = self.advantages(rollout)
         metrics = self.optimize(rollout, advantages, returns, update, n_updates)
         metrics.update({"time/rollout_s": collected - start, "time/update_s": time.perf_counter() - collected,
                         "charts/learning_rate": self.optimizers["rl"].param_groups[0]["lr"]})

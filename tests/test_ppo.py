@@ -131,6 +131,63 @@ def test_terminated_steps_get_no_bootstrap_and_truncated_ones_do():
         torch.testing.assert_close(rollout.rewards[t, i] - rollout.env_rewards[t, i], bootstrap)
         assert bootstrap != 0
     assert torch.equal(rollout.rewards[~rollout.done], rollout.env_rewards[~rollout.done])
+    # the rollout keeps V(final obs) apart too, for a GAE that takes truncations and terminations apart
+    assert torch.equal(rollout.final_values[~truncated], torch.zeros(int((~truncated).sum())))
+    assert torch.equal(rollout.rewards, rollout.env_rewards + gamma * rollout.final_values * truncated)
+    assert torch.equal(rollout.truncated, truncated)
+
+
+def _hand_gae(rewards, values, terminated, truncated, final_values, last_value, gamma, lam):
+    """GAE written from its definition, the way notebook 04's exercise asks for it."""
+    advantages = torch.zeros_like(rewards)
+    next_advantage, next_value = torch.zeros_like(last_value), last_value
+    for t in reversed(range(len(rewards))):
+        keep = 1.0 - (terminated[t] | truncated[t]).float()
+        delta = rewards[t] + gamma * final_values[t] * truncated[t] + gamma * next_value * keep - values[t]
+        next_advantage = delta + gamma * lam * keep * next_advantage
+        advantages[t], next_value = next_advantage, values[t]
+    return advantages
+
+
+class HandPPO(PPO):
+    """PPO trained by the hand-written GAE and objective, through the two public methods made for it."""
+
+    def advantages(self, rollout):
+        cfg = self.config
+        advantages = _hand_gae(rollout.env_rewards, rollout.values, rollout.terminated, rollout.truncated,
+                               rollout.final_values, rollout.last_value, cfg.gamma, cfg.gae_lambda)
+        return advantages, advantages + rollout.values
+
+    def surrogate(self, ratio, advantages):
+        eps = self.config.clip_coef
+        return -torch.min(ratio * advantages, ratio.clamp(1 - eps, 1 + eps) * advantages)
+
+
+@pytest.mark.parametrize("cls", [PPO, POAR])
+def test_a_subclass_that_overrides_advantages_and_surrogate_trains_bit_for_bit_like_the_library(cls, small,
+                                                                                             small_poar):
+    settings = small if cls is PPO else small_poar
+    config = (PPOConfig if cls is PPO else POARConfig)(**settings)
+    hand_cls = HandPPO if cls is PPO else type("HandPOAR", (POAR,), {"advantages": HandPPO.advantages,
+                                                                     "surrogate": HandPPO.surrogate})
+    env = "poar_lite/MobileRobot-v0"
+    # each built and trained in turn: building a learner seeds torch's global generator, which training draws on
+    library = cls(env, config).learn(2 * config.batch_size)
+    hand = hand_cls(env, config).learn(2 * config.batch_size)
+    for (name, a), b in zip(library.agent.state_dict().items(), hand.agent.state_dict().values()):
+        assert torch.equal(a, b), name
+
+
+def test_overriding_surrogate_changes_what_trains(small):
+    class SignFlipped(PPO):  # the objective where a loss is due: it makes better actions rarer
+        def surrogate(self, ratio, advantages):
+            return torch.min(ratio * advantages, ratio.clamp(0.8, 1.2) * advantages)
+
+    config = PPOConfig(**small)
+    library = PPO("poar_lite/MobileRobot-v0", config).learn(config.batch_size)
+    flipped = SignFlipped("poar_lite/MobileRobot-v0", config).learn(config.batch_size)
+    policy = lambda model: model.agent.policy_head.state_dict().values()  # noqa: E731
+    assert not all(torch.equal(a, b) for a, b in zip(policy(library), policy(flipped)))
 
 
 def test_rollout_holds_what_its_fields_say(env_id, small):
