@@ -22,8 +22,8 @@ parts:
       - file: notebooks/10_mujoco_arm
   - caption: Reference
     chapters:
-      - file: symbols
-      - file: glossary
+      - file: notebooks/symbols
+      - file: notebooks/glossary
       - file: benchmarks
   - caption: Teaching
     chapters:
