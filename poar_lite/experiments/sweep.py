@@ -28,7 +28,8 @@ TOLERANCE = 0.05
 
 #: (n_epochs, n_minibatches, learning_rate); the paper's (4, 4, 2.5e-4) first
 PAPER_UPDATE = (4, 4, 2.5e-4)
-GT_GRID = [(e, m, lr) for e in (4, 10) for m in (4, 8, 32) for lr in (2.5e-4, 1e-3, 3e-3)]
+#: ground truth's best learning rates sat at the first grid's top (3e-3), so it reaches on to 1e-2
+GT_GRID = [(e, m, lr) for e in (4, 10) for m in (4, 8, 32) for lr in (2.5e-4, 1e-3, 3e-3, 1e-2)]
 PIXEL_GRID = [PAPER_UPDATE, (4, 4, 1e-3), (4, 16, 2.5e-4), (10, 8, 2.5e-4), (10, 8, 1e-3), (10, 32, 2.5e-4)]
 
 
@@ -50,7 +51,7 @@ def _sweep(experiment, method, grid, seeds) -> list[RunSpec]:
 
 
 def sweep_ppo_gt(seeds=None) -> list[RunSpec]:
-    """Ground-truth PPO: 2 epoch counts x 3 minibatch counts x 3 learning rates, reaching and circling."""
+    """Ground-truth PPO: 2 epoch counts x 3 minibatch counts x 4 learning rates, reaching and circling."""
     return _sweep("sweep_ppo_gt", "ppo-gt", GT_GRID, seeds)
 
 

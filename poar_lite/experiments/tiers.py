@@ -116,7 +116,8 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
 # -- the sweep -----------------------------------------------------------------------------------------------------
 @dataclass
 class SweepRow:
-    """One setting of a sweep: its mean normalised regret per task and overall, and its mean wall time."""
+    """One setting of a sweep: its mean normalised regret per task and overall, and the mean wall time of the
+    sweep's runs with its epochs and minibatches (any learning rate)."""
 
     label: str
     setting: tuple
@@ -131,20 +132,26 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
     """Every setting of ``grid`` that has runs on all ``tasks``, normalised by the sweep's own paper-setting pixel
     PPO on the same seeds."""
     reference = update_label("ppo-pixels", *PAPER_UPDATE)
+    # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
+    # every setting with the same two, which evens out the load of whatever else ran beside the sweep
+    walls_by_shape: dict = {}
+    for setting in grid:
+        for task in tasks:
+            walls_by_shape.setdefault(tuple(setting[:2]), []).extend(
+                run.seconds[-1] for run in _runs(runs, task, label_of(method, *setting), seeds))
     out = []
     for setting in grid:
         label = label_of(method, *setting)
-        per_task, walls, n = {}, [], []
+        per_task, n = {}, []
         for task in tasks:
             chosen = _runs(runs, task, label, seeds)
             if not chosen or not _runs(runs, task, reference, seeds):
                 break
             per_task[task] = float(np.mean(normalised_regrets(runs, task, label, seeds, reference, seeds)))
-            walls += [run.seconds[-1] for run in chosen]
             n.append(len(chosen))
         else:
             out.append(SweepRow(label, tuple(setting), per_task, float(np.mean(list(per_task.values()))),
-                                float(np.mean(walls)), min(n)))
+                                float(np.mean(walls_by_shape[tuple(setting[:2])])), min(n)))
     return out
 
 
