@@ -24,6 +24,9 @@ parts:
     chapters:
       - file: notebooks/symbols
       - file: notebooks/glossary
+      - file: environments
+      - file: library
+      - file: experiments
       - file: benchmarks
   - caption: Teaching
     chapters:

@@ -60,7 +60,21 @@ def sweep_ppo_pixels(seeds=None) -> list[RunSpec]:
     return _sweep("sweep_ppo_pixels", "ppo-pixels", PIXEL_GRID, seeds)
 
 
-SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_pixels": sweep_ppo_pixels}
+def paper_tier(seeds=None) -> list[RunSpec]:
+    """The headline's paper-setting rows on ``TUNED_SEEDS``: pixel and ground-truth PPO as Table 1 runs them (the
+    same runs: seeds 0-2 are Table 1's)."""
+    return [RunSpec(env, method, seed, SWEEP_STEPS, experiment="paper_tier") for method in ("ppo-pixels", "ppo-gt")
+            for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
+
+
+def tuned(seeds=None) -> list[RunSpec]:
+    """The headline's tuned rows on ``TUNED_SEEDS``: each method at the setting the sweep picked (``TUNED``)."""
+    return [_update_spec("tuned", env, method, seed, setting) for method, setting in TUNED.items()
+            for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
+
+
+SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier,
+                     "tuned": tuned}
 
 #: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
 TUNED: dict = {}
