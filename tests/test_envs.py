@@ -75,7 +75,7 @@ def test_episodes_truncate_at_250_steps(env_id):
         assert truncated is (t == MAX_EPISODE_STEPS - 1)
 
 
-# expert and random returns over 10 episodes (measured: see README "Environments")
+# expert and random returns over 10 episodes (measured: see the book's environments page, book/environments.md)
 RETURN_BANDS = {
     "poar_lite/MobileRobot-v0": {"expert": (235, 250), "random": (-40, 15)},
     "poar_lite/OmniRobotCircle-v0": {"expert": (1800, 2000), "random": (-2500, 0)},

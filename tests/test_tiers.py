@@ -69,3 +69,18 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     # time is 3/4 of its first level against the reference's 1/2 over its whole run, so 1.5 times the ratio
     assert timed["tuned"].iqm == pytest.approx(rows["tuned"].iqm * 1.5, rel=0.02)
     assert "| tuned | tuned | 10, 10 |" in tiers.tier_markdown(list(rows.values()))
+
+
+def _stored_runs():
+    from poar_lite.experiments.results import load_runs
+
+    return load_runs()
+
+
+@pytest.mark.parametrize("method", sorted(sweep.TUNED))
+def test_the_stored_sweep_still_picks_the_tuned_settings(method):
+    """``sweep.TUNED`` is written down from the sweep; the sweep's runs in data/results must still pick it."""
+    grid = {"ppo-gt": sweep.GT_GRID, "ppo-pixels": sweep.PIXEL_GRID}[method]
+    rows = tiers.sweep_rows(_stored_runs(), method, grid)
+    assert len(rows) == len(grid), f"the sweep of {method} is incomplete in data/results: {len(rows)} of {len(grid)}"
+    assert tiers.pick(rows).setting == tuple(sweep.TUNED[method])
