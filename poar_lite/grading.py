@@ -6,6 +6,7 @@ ones that raise, in the notebook's namespace and wherever ``poar_lite`` holds th
 """
 from __future__ import annotations
 
+import inspect
 import sys
 from contextlib import contextmanager
 
@@ -36,13 +37,24 @@ def _owner_and_attr(namespace: dict, name: str):
     return owner, attr
 
 
+_INHERITED = object()  # a class attribute that the class inherits: put back by deleting the stand-in
+
+
 def _get(owner, attr):
-    return owner[attr] if isinstance(owner, dict) else getattr(owner, attr)
+    """What to put back: a class's own entry as stored (a classmethod or a property stays one), else the value."""
+    if isinstance(owner, dict):
+        return owner[attr]
+    if isinstance(owner, type):
+        inspect.getattr_static(owner, attr)  # AttributeError if the class has no such attribute at all
+        return vars(owner)[attr] if attr in vars(owner) else _INHERITED
+    return getattr(owner, attr)
 
 
 def _set(owner, attr, value):
     if isinstance(owner, dict):
         owner[attr] = value
+    elif value is _INHERITED:
+        delattr(owner, attr)
     else:
         setattr(owner, attr, value)
 
@@ -52,7 +64,9 @@ def disabled(namespace: dict, *names: str):
     """Within the block, every function named in ``names`` raises ``BorrowedError`` when called.
 
     ``namespace``: the notebook's ``globals()``. A plain name (``"gae"``) is replaced there and in every loaded
-    ``poar_lite`` module that holds the same object; a dotted one (``"torch.Tensor.backward"``) on its owner.
+    ``poar_lite`` module that holds the same object; a dotted one (``"torch.Tensor.backward"``) on its owner. On a
+    class, a method, classmethod or ``__init__`` raises when called, a property when read
+    (``"Demonstrations.episode_returns"``), and the class's own entries are put back as they were.
     Names that the namespace does not hold are skipped, so a check may list every shortcut it knows of.
     """
     saved = []
@@ -64,6 +78,8 @@ def disabled(namespace: dict, *names: str):
             except (KeyError, AttributeError):
                 continue
             stand_in = _raiser(name)
+            if isinstance(owner, type) and isinstance(inspect.getattr_static(owner, attr), property):
+                stand_in = property(stand_in)  # a property raises when it is read
             places = [(owner, attr)]
             if owner is namespace:  # the library's own copies of the same function
                 places += [(module, attr) for key, module in list(sys.modules.items())

@@ -41,3 +41,39 @@ def test_an_unknown_owner_is_an_error():
     with pytest.raises(ValueError, match="nowhere"):
         with disabled({}, "nowhere.f"):
             pass
+
+
+class _Base:
+    def inherited(self):
+        return "base"
+
+
+class _Owner(_Base):
+    def __init__(self, value=1):
+        self.value = value
+
+    @classmethod
+    def make(cls):
+        return cls(2)
+
+    @property
+    def doubled(self):
+        return 2 * self.value
+
+
+def test_on_a_class_init_classmethods_properties_and_inherited_methods_raise_and_come_back_as_they_were():
+    namespace = {"_Owner": _Owner}
+    entries = dict(vars(_Owner))
+    with disabled(namespace, "_Owner.__init__", "_Owner.make", "_Owner.doubled", "_Owner.inherited"):
+        with pytest.raises(BorrowedError, match="__init__"):
+            _Owner()
+        with pytest.raises(BorrowedError, match="make"):
+            _Owner.make()
+        instance = object.__new__(_Owner)
+        instance.value = 3
+        with pytest.raises(BorrowedError, match="doubled"):
+            instance.doubled  # noqa: B018  (reading the property is what raises)
+        with pytest.raises(BorrowedError, match="inherited"):
+            instance.inherited()
+    assert dict(vars(_Owner)) == entries  # the classmethod and the property as stored, nothing added
+    assert _Owner.make().doubled == 4 and _Owner().inherited() == "base"

@@ -81,6 +81,6 @@ def _stored_runs():
 def test_the_stored_sweep_still_picks_the_tuned_settings(method):
     """``sweep.TUNED`` is written down from the sweep; the sweep's runs in data/results must still pick it."""
     grid = {"ppo-gt": sweep.GT_GRID, "ppo-pixels": sweep.PIXEL_GRID}[method]
-    rows = tiers.sweep_rows(_stored_runs(), method, grid)
+    rows = tiers.sweep_rows(_stored_runs(), method, grid, costs=tiers.load_update_costs())
     assert len(rows) == len(grid), f"the sweep of {method} is incomplete in data/results: {len(rows)} of {len(grid)}"
     assert tiers.pick(rows).setting == tuple(sweep.TUNED[method])

@@ -9,8 +9,10 @@ steps, the norm of that sum divided by the norm of phi at the start of the updat
 copy phi before and after each ``step``; they read the parameters and change nothing. Prints the mean over the
 measured updates for each alpha and schedule::
 
-    python -m poar_lite.bench.alpha                                 # updates 1-6, both schedules: ~3 min on a core
-    python -m poar_lite.bench.alpha --skip 20 --schedules original   # updates 21-26: ~7 min on a core
+    python -m poar_lite.bench.alpha                                 # updates 1-6, both schedules: ~3.5 min on a core
+    python -m poar_lite.bench.alpha --skip 20 --schedules original   # updates 21-26: ~10 min on a core
+
+Notebook 06 (section 3) keeps what they measured.
 """
 from __future__ import annotations
 

@@ -13,15 +13,18 @@ by side on two cores with one torch thread each.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from .. import aggregate
-from .results import Run, select
-from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, TOLERANCE, TUNED, TUNED_LABELS,
-                    TUNED_SEEDS, update_label)
+from ..bench.update_cost import cost_of
+from .results import RESULTS, Run, select
+from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE, TUNED,
+                    TUNED_LABELS, TUNED_SEEDS, update_label)
 
 REFERENCE = "ppo-pixels"
 
@@ -127,10 +130,18 @@ class SweepRow:
     seeds: int
 
 
+def load_update_costs(root=None) -> dict | None:
+    """``python -m poar_lite.bench.update_cost``'s table (seconds per update of each shape), if it was stored."""
+    path = Path(root or RESULTS) / "update_costs.json"
+    return json.loads(path.read_text())["seconds_per_update"] if path.is_file() else None
+
+
 def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEEP_ENVS,
-               label_of=update_label) -> list[SweepRow]:
+               label_of=update_label, costs: dict | None = None) -> list[SweepRow]:
     """Every setting of ``grid`` that has runs on all ``tasks``, normalised by the sweep's own paper-setting pixel
-    PPO on the same seeds."""
+    PPO on the same seeds. ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per
+    update there times the updates of a run (measured side by side, so fair between settings), else the mean wall
+    time of the sweep's runs of the same shape."""
     reference = update_label("ppo-pixels", *PAPER_UPDATE)
     # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
     # every setting with the same two, which evens out the load of whatever else ran beside the sweep
@@ -150,8 +161,12 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
             per_task[task] = float(np.mean(normalised_regrets(runs, task, label, seeds, reference, seeds)))
             n.append(len(chosen))
         else:
+            if costs is not None:
+                wall = cost_of(costs, method, setting) * -(-SWEEP_STEPS // 1024)  # 8 x 128 steps an update
+            else:
+                wall = float(np.mean(walls_by_shape[tuple(setting[:2])]))
             out.append(SweepRow(label, tuple(setting), per_task, float(np.mean(list(per_task.values()))),
-                                float(np.mean(walls_by_shape[tuple(setting[:2])])), min(n)))
+                                wall, min(n)))
     return out
 
 
@@ -169,7 +184,7 @@ def sweep_markdown(rows: list[SweepRow], title: str = "") -> str:
     picked = pick(rows) if rows else None
     tasks = list(rows[0].regret) if rows else []
     lines = [f"**{title}**", ""] if title else []
-    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | wall s | seeds |",
+    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | s a run | seeds |",
               "|---|" + "---|" * (len(tasks) + 3)]
     for row in sorted(rows, key=lambda r: r.mean_regret):
         mark = " **(picked)**" if row is picked else ""
@@ -198,8 +213,9 @@ def report(runs: list[Run], figures=None, reps: int = 2000) -> str:
     """The sweeps' tables, both tiers at equal samples and at equal wall-clock, and (with ``figures``, a folder)
     the performance-profile figure; returns the Markdown."""
     parts = []
+    costs = load_update_costs()
     for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID)):
-        rows = sweep_rows(runs, method, grid)
+        rows = sweep_rows(runs, method, grid, costs=costs)
         if rows:
             parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
                                               "task / the paper-setting pixel PPO of the same seeds"))

@@ -70,6 +70,15 @@ with torch.no_grad():
     moved = np.abs(delta).max(axis=1) > 1e-6
     return np.where(np.asarray(valid, dtype=bool) & moved, actions, -1)
 ''',
+        # the shortcut: the MobileRobot expert's rule ("the move towards that point"), the next position as its target
+        '''from poar_lite.envs.mobile_robot import expert_action
+
+def infer_actions(robot_positions, valid):
+    p = np.asarray(robot_positions, dtype=float)
+    actions = np.array([expert_action(np.r_[a, b]) for a, b in zip(p[:-1], p[1:])])
+    moved = np.abs(np.diff(p, axis=0)).max(axis=1) > 1e-6
+    return np.where(np.asarray(valid, dtype=bool) & moved, actions, -1)
+''',
     ],
     "02-ce-grad": [
         # the gradient of the summed, not the mean, cross-entropy: the 1/B forgotten
@@ -91,6 +100,24 @@ with torch.no_grad():
         # divided by the number of actions instead of the batch size
         '''def cross_entropy_grad(logits, actions):
     return (logits.softmax(1) - F.one_hot(actions, logits.shape[1]).float()) / logits.shape[1]
+''',
+        # the shortcut: autograd's gradient of the library's F.cross_entropy, not the closed form
+        '''def cross_entropy_grad(logits, actions):
+    z = logits.detach().clone().requires_grad_()
+    F.cross_entropy(z, actions).backward()
+    return z.grad
+''',
+        # the shortcut with a hand-written loss: torch.autograd.grad of the mean -log softmax
+        '''def cross_entropy_grad(logits, actions):
+    z = logits.detach().clone().requires_grad_()
+    loss = -z.log_softmax(1)[torch.arange(len(z)), actions].mean()
+    return torch.autograd.grad(loss, z)[0]
+''',
+        # the softmax formed in place on the caller's logits: the right gradient, but the logits are overwritten
+        '''def cross_entropy_grad(logits, actions):
+    probabilities = logits.sub_(logits.logsumexp(1, keepdim=True)).exp_()
+    probabilities[torch.arange(len(probabilities)), actions] -= 1
+    return probabilities / len(probabilities)
 ''',
     ],
 }

@@ -65,6 +65,15 @@ WRONG = {
             start += dim
     return slices
 ''',
+        # the shortcut: the library's parser, its slices turned into (start, stop)
+        '''def slices_by_hand(text):
+    layout = StateLayout.parse(text)
+    return {name: (part.start, part.stop) for name, part in layout.slices.items()}
+''',
+        # the shortcut by way of the constructor: StateLayout(text) parses the text too
+        '''def slices_by_hand(text):
+    return {name: (part.start, part.stop) for name, part in StateLayout(text).slices.items()}
+''',
     ],
     "03-coordinates-reached": [
         # the layout read instead of measured: the decoder's reading of the whole state is missed

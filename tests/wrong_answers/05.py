@@ -32,6 +32,24 @@ WRONG = {
     counts = np.asarray(counts, dtype=float)
     return float(-np.log(counts.max() / counts.sum()))
 ''',
+        # the shortcut: scipy's entropy of the counts (it normalises them itself)
+        '''from scipy.stats import entropy
+
+def chance_cross_entropy(counts):
+    return float(entropy(counts))
+''',
+        # the shortcut by way of sklearn: the log loss of the best constant guess on the actions the counts stand for
+        '''def chance_cross_entropy(counts):
+    counts = np.asarray(counts)
+    actions = np.repeat(np.arange(len(counts)), counts)
+    guess = np.tile(counts / counts.sum(), (len(actions), 1))
+    return float(log_loss(actions, guess, labels=np.arange(len(counts))))
+''',
+        # the shortcut by way of torch: a Categorical distribution's entropy
+        '''def chance_cross_entropy(counts):
+    counts = torch.as_tensor(np.asarray(counts, dtype=float))
+    return float(torch.distributions.Categorical(probs=counts / counts.sum()).entropy())
+''',
     ],
     "05-count-trainable": [
         # the number of parameter tensors, not of parameters

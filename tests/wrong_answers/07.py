@@ -43,6 +43,42 @@ def mmd2_embedding(x, y):
     gap = phi(x).mean(axis=0) - phi(y).mean(axis=0)
     return float(gap @ gap)
 ''',
+        # the shortcut: sklearn's polynomial kernel (1 + a.b)^2 and the all-pairs MMD, not the mean features
+        '''from sklearn.metrics.pairwise import polynomial_kernel
+
+def phi(a):
+    a1, a2 = a[:, 0], a[:, 1]
+    root2 = np.sqrt(2.0)
+    return np.stack([np.ones_like(a1), root2 * a1, root2 * a2, a1**2, root2 * a1 * a2, a2**2], axis=1)
+
+
+def mmd2_embedding(x, y):
+    k = lambda a, b: polynomial_kernel(a, b, degree=2, gamma=1.0, coef0=1.0)  # noqa: E731
+    return float(k(x, x).mean() + k(y, y).mean() - 2 * k(x, y).mean())
+''',
+        # the shortcut for phi: sklearn's degree-2 monomials, weighted by sqrt 2 where the expansion doubles a term
+        '''from sklearn.preprocessing import PolynomialFeatures
+
+
+def phi(a):
+    return PolynomialFeatures(degree=2).fit_transform(a) * np.sqrt([1.0, 2.0, 2.0, 1.0, 2.0, 1.0])
+
+
+def mmd2_embedding(x, y):
+    gap = phi(x).mean(axis=0) - phi(y).mean(axis=0)
+    return float(gap @ gap)
+''',
+        # the kernel trick forwards: kernel matrices of (1 + a.b)^2 written out, phi never used
+        '''def phi(a):
+    a1, a2 = a[:, 0], a[:, 1]
+    root2 = np.sqrt(2.0)
+    return np.stack([np.ones_like(a1), root2 * a1, root2 * a2, a1**2, root2 * a1 * a2, a2**2], axis=1)
+
+
+def mmd2_embedding(x, y):
+    k = lambda a, b: (1 + a @ b.T) ** 2  # noqa: E731
+    return float(k(x, x).mean() + k(y, y).mean() - 2 * k(x, y).mean())
+''',
     ],
     "07-linear-mmd": [
         # the all-pairs unbiased estimate: the same expectation, n^2 kernel values, not the linear-time estimate
@@ -73,6 +109,25 @@ def mmd2_embedding(x, y):
     x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
     k = lambda a, b: np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2))  # noqa: E731
     return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+''',
+        # the pairs' kernel values read off the diagonals of section 2's all-pairs kernel matrices: n^2 work
+        '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
+    x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
+    k = lambda a, b: np.diagonal(kernel(a, b, sigmas))  # noqa: E731
+    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+''',
+        # the same by way of the library's gaussian_kernel_matrix
+        '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
+    x1, x2, y1, y2 = (torch.as_tensor(part) for part in (x[0::2], x[1::2], y[0::2], y[1::2]))
+    k = lambda a, b: gaussian_kernel_matrix(a, b, sigmas).diagonal().numpy()  # noqa: E731
+    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+''',
+        # the shortcut through the library's mmd2: each h from four one-point MMDs, mmd2({a}, {b}) = 2K - 2 k(a, b)
+        '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
+    one = lambda a, b: mmd2(torch.as_tensor(a[None]), torch.as_tensor(b[None]), sigmas).item()  # noqa: E731
+    h = [(one(x[i], y[i + 1]) + one(x[i + 1], y[i]) - one(x[i], x[i + 1]) - one(y[i], y[i + 1])) / 2
+         for i in range(0, min(len(x), len(y)) - 1, 2)]
+    return float(np.mean(h))
 ''',
     ],
 }

@@ -19,6 +19,14 @@ WRONG = {
     points *= np.where((points * reference).sum(axis=0) < 0, -1.0, 1.0)
     return points
 ''',
+        # the shortcut: the library's project with a reference (it aligns a fresh PCA, which also turns the points)
+        '''def align_signs(points, reference):
+    return project(points, points.shape[1], reference=reference)[0]
+''',
+        # each frame flipped by its own agreement (a dot product per row, not per column)
+        '''def align_signs(points, reference):
+    return points * np.where((points * reference).sum(axis=1) < 0, -1.0, 1.0)[:, None]
+''',
     ],
     "08-collapse": [
         # not centred: the cloud's offset from the origin looks like one dominant axis
@@ -40,6 +48,23 @@ WRONG = {
         '''def looks_collapsed(states, threshold=0.95):
     sigma = np.linalg.svd(states - states.mean(0), compute_uv=False)
     return bool(sigma[0] ** 2 / (sigma ** 2).sum() > 0.95)
+''',
+        # the shortcut: the share of the first axis that the library's project reports
+        '''def looks_collapsed(states, threshold=0.95):
+    return bool(project(states, 2)[1][0] > threshold)
+''',
+        # the shortcut by way of sklearn: PCA's explained variance ratio
+        '''from sklearn.decomposition import PCA
+
+
+def looks_collapsed(states, threshold=0.95):
+    return bool(PCA().fit(states).explained_variance_ratio_[0] > threshold)
+''',
+        # centred in place: the right answer, but the caller's states are moved to mean 0
+        '''def looks_collapsed(states, threshold=0.95):
+    states -= states.mean(0)
+    sigma = np.linalg.svd(states, compute_uv=False)
+    return bool(sigma[0] ** 2 / (sigma ** 2).sum() > threshold)
 ''',
     ],
 }

@@ -41,5 +41,26 @@ WRONG = {
     flat = np.maximum(0, np.ceil((np.abs(button - tip[:2]) - move_step / 2 - 0.0015) / move_step))
     return int(flat.sum() + np.round(tip[2] / move_step))
 ''',
+        # the shortcut: the library's expert itself, stepped on an ideal tip until it pushes from the lowest layer
+        '''from poar_lite.envs.arm_button import ACTION_DELTAS, expert_action
+
+
+def moves_to_button(ground_truth, move_step=0.03):
+    state = np.array(ground_truth, dtype=float)
+    moves = 0
+    while moves < 1000:
+        action = expert_action(state, move_step)
+        if action == 5 and state[2] <= PRESS_Z + move_step / 2:
+            break
+        state[:3] += ACTION_DELTAS[action] * move_step
+        moves += 1
+    return moves
+''',
+        # the expert's tolerance taken as half a step, without its 1.5 mm
+        '''def moves_to_button(ground_truth, move_step=0.03):
+    tip, button = np.asarray(ground_truth[:3], dtype=float), np.asarray(ground_truth[3:5], dtype=float)
+    flat = np.maximum(0, np.ceil((np.abs(button - tip[:2]) - move_step / 2) / move_step - 1e-9))
+    return int(flat.sum() + np.round((tip[2] - PRESS_Z) / move_step))
+''',
     ],
 }
