@@ -312,6 +312,11 @@ class PPO(Learner):
         cfg = self.config
         return gae(rollout.rewards, rollout.values, rollout.done, rollout.last_value, cfg.gamma, cfg.gae_lambda)
 
+    def minibatch_obs(self, obs: torch.Tensor) -> torch.Tensor:
+        """The observations a minibatch step feeds the network, ``(B, *obs_shape)``: the rollout's own (override
+        to change them, as ``augmentation.NaiveAugmentedPPO`` does)."""
+        return obs
+
     def surrogate(self, ratio: torch.Tensor, advantages: torch.Tensor) -> torch.Tensor:
         """The per-sample policy loss ``(B,)`` from the ratios and (normalised) advantages ``(B,)`` of a minibatch
         (``clipped_surrogate``; override to use your own)."""
@@ -336,7 +341,7 @@ class PPO(Learner):
             order = torch.randperm(cfg.batch_size, generator=self.generator)
             for index in order.to(self.device).view(cfg.n_minibatches, cfg.minibatch_size):
                 # index_select, not batch["obs"][index]: the same frames, far faster for uint8 pictures
-                logits, value, _ = self.agent(batch["obs"].index_select(0, index))
+                logits, value, _ = self.agent(self.minibatch_obs(batch["obs"].index_select(0, index)))
                 loss, metrics = self.loss(logits, value, batch, index)
                 self.check_finite(loss, "PPO loss")
                 optimizer.zero_grad(set_to_none=True)

@@ -31,7 +31,7 @@ def test_sweeps_hold_only_held_out_seeds_and_valid_configs():
     assert by_label["ppo-pixels_e10m8_lr0.00025"].cost > 2 * by_label["ppo-pixels_e4m4_lr0.00025"].cost
 
 
-def test_sweep_rows_normalise_by_the_sweeps_own_paper_setting_and_pick_the_cheapest_good_one():
+def test_sweep_rows_normalise_by_the_methods_own_paper_setting_and_pick_the_cheapest_good_one():
     paper = sweep.update_label("ppo-pixels", *sweep.PAPER_UPDATE)
     grid = [sweep.PAPER_UPDATE, (10, 8, 2.5e-4), (10, 32, 2.5e-4)]
     levels = {paper: 0.5, "ppo-pixels_e10m8_lr0.00025": 0.2, "ppo-pixels_e10m32_lr0.00025": 0.195}

@@ -12,6 +12,8 @@ name                   what it is
 ``poar-combined``      POAR with every prior on the whole state
 ``a2c-pixels``         Stable-Baselines3's A2C from pixels on our CNN (Table 1's A2C; ``baselines.py``)
 ``ppo-lstm-pixels``    sb3-contrib's RecurrentPPO from pixels on our CNN (Table 1's PPO with an LSTM policy)
+``ppo-pixels-drac``    pixel PPO with DrAC's regularisers on randomly shifted frames (``augmentation.py``)
+``ppo-pixels-naive``   pixel PPO with shifted frames inside its ratio: the mistake DrAC avoids
 =====================  ==========================================================================
 
 The last two need ``pip install -e '.[bench]'``; without it their runs fail with that message and the others go on.
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..augmentation import AugmentedPPOConfig, DrACPPO, NaiveAugmentedPPO
 from ..decoupled import Decoupled, DecoupledConfig
 from .baselines import A2CBaseline, A2CConfig, LSTMBaseline, LSTMConfig
 from ..layout import DEFAULT_LAYOUT
@@ -48,6 +51,8 @@ METHODS = {
                       {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),
     "a2c-pixels": (A2CBaseline, A2CConfig, {}, {}),
     "ppo-lstm-pixels": (LSTMBaseline, LSTMConfig, {}, {}),
+    "ppo-pixels-drac": (DrACPPO, AugmentedPPOConfig, {}, {}),
+    "ppo-pixels-naive": (NaiveAugmentedPPO, AugmentedPPOConfig, {}, {}),
 }
 
 

@@ -22,7 +22,7 @@ ENVS = {
 
 #: seconds per env step of each method family on one core with another run beside it (torch 1 thread, 64x64), read
 #: off the grid's own wall times; ``grid --list`` turns them into estimates, and the grid trains the longest first
-SECONDS_PER_STEP = {"ppo-pixels": 1 / 750, "ppo-gt": 1 / 9000, "decoupled": 1 / 1400, "poar": 1 / 280,
+SECONDS_PER_STEP = {"ppo-pixels-drac": 1 / 450, "ppo-pixels": 1 / 750, "ppo-gt": 1 / 9000, "decoupled": 1 / 1400, "poar": 1 / 280,
                     "a2c": 1 / 400, "ppo-lstm": 1 / 80}
 #: the decoupled baseline's offline stage: 250 random episodes, 3000 SRL steps of 256 transitions
 DECOUPLED_PRETRAIN_SECONDS = 1000

@@ -138,11 +138,12 @@ def load_update_costs(root=None) -> dict | None:
 
 def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEEP_ENVS,
                label_of=update_label, costs: dict | None = None) -> list[SweepRow]:
-    """Every setting of ``grid`` that has runs on all ``tasks``, normalised by the sweep's own paper-setting pixel
-    PPO on the same seeds. ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per
+    """Every setting of ``grid`` that has runs on all ``tasks``, each task's regrets normalised by the same
+    method's paper setting on the same seeds (the sweep then says how far tuning moves each method from the
+    paper's setting). ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per
     update there times the updates of a run (measured side by side, so fair between settings), else the mean wall
     time of the sweep's runs of the same shape."""
-    reference = update_label("ppo-pixels", *PAPER_UPDATE)
+    reference = label_of(method, *PAPER_UPDATE)
     # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
     # every setting with the same two, which evens out the load of whatever else ran beside the sweep
     walls_by_shape: dict = {}
@@ -218,7 +219,7 @@ def report(runs: list[Run], figures=None, reps: int = 2000) -> str:
         rows = sweep_rows(runs, method, grid, costs=costs)
         if rows:
             parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
-                                              "task / the paper-setting pixel PPO of the same seeds"))
+                                              f"task / {method}'s at the paper's setting, same seeds"))
     rows = headline(runs)
     versus = versus_label()
     if rows and any(label == versus for _, label in rows):
