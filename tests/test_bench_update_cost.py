@@ -11,5 +11,5 @@ def test_costs_grow_with_the_epochs_and_are_written_with_their_command(tmp_path,
     record = json.loads(out.read_text())
     costs = record["seconds_per_update"]["ppo-gt"]
     assert set(costs) == {"1x4", "8x4"} and costs["8x4"] > costs["1x4"] > 0
-    assert record["command"].startswith("python -m poar_lite.bench.update_cost")
+    assert record["commands"]["ppo-gt"].startswith("python -m poar_lite.bench.update_cost --method ppo-gt")
     assert update_cost.cost_of(record["seconds_per_update"], "ppo-gt", (8, 4, 0.1)) == costs["8x4"]

@@ -60,19 +60,26 @@ def main(argv=None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--updates", type=int, default=3, help="updates timed per shape and round")
     parser.add_argument("--rounds", type=int, default=3, help="round-robin rounds (the median is kept)")
+    parser.add_argument("--method", action="append", choices=list(METHODS),
+                        help="only this method's shapes (repeatable; default: all); --out keeps the others' rows")
     parser.add_argument("--out", help="write the table as JSON here (e.g. data/results/update_costs.json)")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    costs = measure(updates=args.updates, rounds=args.rounds)
+    chosen = {method: METHODS[method] for method in args.method or METHODS}
+    costs = measure(chosen, updates=args.updates, rounds=args.rounds)
     for method, by_shape in costs.items():
         base = by_shape.get("4x4", min(by_shape.values()))
         print(f"{method}: " + ", ".join(f"{shape} {s:.2f} s ({s / base:.2f}x)" for shape, s in by_shape.items()))
     if args.out:
-        record = {"seconds_per_update": costs, "command": "python -m poar_lite.bench.update_cost "
-                  f"--updates {args.updates} --rounds {args.rounds} --out {args.out}",
-                  "machine": platform.processor() or platform.machine(), "torch_threads": 1,
-                  "note": "median over rounds; each round times every shape once, in turn"}
-        Path(args.out).write_text(json.dumps(record, indent=2))
+        out = Path(args.out)
+        record = json.loads(out.read_text()) if out.is_file() else {"seconds_per_update": {}, "commands": {}}
+        for method in costs:
+            record["seconds_per_update"][method] = costs[method]
+            record["commands"][method] = (f"python -m poar_lite.bench.update_cost --method {method} --updates "
+                                          f"{args.updates} --rounds {args.rounds} --out {args.out}")
+        record.update(machine=platform.processor() or platform.machine(), torch_threads=1,
+                      note="median over rounds; each round times every shape of a method once, in turn")
+        out.write_text(json.dumps(record, indent=2))
         print(f"written to {args.out}")
     return 0
 

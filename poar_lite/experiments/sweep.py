@@ -28,8 +28,10 @@ TOLERANCE = 0.05
 
 #: (n_epochs, n_minibatches, learning_rate); the paper's (4, 4, 2.5e-4) first
 PAPER_UPDATE = (4, 4, 2.5e-4)
-#: ground truth's best learning rates sat at the first grid's top (3e-3), so it reaches on to 1e-2
-GT_GRID = [(e, m, lr) for e in (4, 10) for m in (4, 8, 32) for lr in (2.5e-4, 1e-3, 3e-3, 1e-2)]
+GT_GRID = [(e, m, lr) for e in (4, 10) for m in (4, 8, 32) for lr in (2.5e-4, 1e-3, 3e-3)]
+#: ground truth's best learning rate sits at the grid's top (3e-3): the same shapes at 1e-2 check that the pick is
+#: not cut off by the grid's edge (``sweep_ppo_gt_edge``; if one beats the pick, it joins GT_GRID and the pick moves)
+GT_EDGE = [(e, m, 1e-2) for e in (4, 10) for m in (4, 8, 32)]
 PIXEL_GRID = [PAPER_UPDATE, (4, 4, 1e-3), (4, 16, 2.5e-4), (10, 8, 2.5e-4), (10, 8, 1e-3), (10, 32, 2.5e-4)]
 
 
@@ -51,8 +53,13 @@ def _sweep(experiment, method, grid, seeds) -> list[RunSpec]:
 
 
 def sweep_ppo_gt(seeds=None) -> list[RunSpec]:
-    """Ground-truth PPO: 2 epoch counts x 3 minibatch counts x 4 learning rates, reaching and circling."""
+    """Ground-truth PPO: 2 epoch counts x 3 minibatch counts x 3 learning rates, reaching and circling."""
     return _sweep("sweep_ppo_gt", "ppo-gt", GT_GRID, seeds)
+
+
+def sweep_ppo_gt_edge(seeds=None) -> list[RunSpec]:
+    """Ground-truth PPO at lr 1e-2, past the grid's top (``GT_EDGE``)."""
+    return _sweep("sweep_ppo_gt_edge", "ppo-gt", GT_EDGE, seeds)
 
 
 def sweep_ppo_pixels(seeds=None) -> list[RunSpec]:
@@ -73,8 +80,8 @@ def tuned(seeds=None) -> list[RunSpec]:
             for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
 
 
-SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier,
-                     "tuned": tuned}
+SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_ppo_gt_edge,
+                     "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier, "tuned": tuned}
 
 #: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
 TUNED: dict = {}
