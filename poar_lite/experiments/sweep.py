@@ -84,6 +84,6 @@ SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_pp
                      "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier, "tuned": tuned}
 
 #: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
-TUNED: dict = {}
+TUNED: dict = {"ppo-gt": (10, 4, 3e-3)}
 #: further tuned rows that the headline reports (POAR's and decoupled's, on PPO's tuned update)
 TUNED_LABELS: tuple = ()
