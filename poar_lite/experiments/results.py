@@ -203,7 +203,7 @@ def main(argv=None) -> int:
 
     figures = Path(args.figures or Path(args.root) / "figures")
     figures.mkdir(parents=True, exist_ok=True)
-    tiers = report(runs, figures)
+    tiers = report(runs, figures, root=args.root)
     if tiers:
         print(tiers + "\n")
     envs = [env for env in ("MobileRobot-fixed", "OmniRobotCircle") if any(run.env == env for run in runs)]

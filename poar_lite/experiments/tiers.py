@@ -185,13 +185,15 @@ def sweep_markdown(rows: list[SweepRow], title: str = "") -> str:
     picked = pick(rows) if rows else None
     tasks = list(rows[0].regret) if rows else []
     lines = [f"**{title}**", ""] if title else []
-    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | s a run | seeds |",
+    paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None)
+    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | cost / paper's | seeds |",
               "|---|" + "---|" * (len(tasks) + 3)]
     for row in sorted(rows, key=lambda r: r.mean_regret):
         mark = " **(picked)**" if row is picked else ""
         values = " | ".join(f"{row.regret[t]:.3f}" for t in tasks)
+        cost = f"{row.wall_s / paper:.2f}" if paper else "-"
         lines.append(f"| {row.setting[0]} x {row.setting[1]}, {row.setting[2]:g}{mark} | {values} | "
-                     f"{row.mean_regret:.3f} | {row.wall_s:.0f} | {row.seeds} |")
+                     f"{row.mean_regret:.3f} | {cost} | {row.seeds} |")
     return "\n".join(lines)
 
 
@@ -210,11 +212,11 @@ def versus_label() -> str | None:
     return update_label("ppo-pixels", *TUNED["ppo-pixels"]) if "ppo-pixels" in TUNED else None
 
 
-def report(runs: list[Run], figures=None, reps: int = 2000) -> str:
+def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
     """The sweeps' tables, both tiers at equal samples and at equal wall-clock, and (with ``figures``, a folder)
-    the performance-profile figure; returns the Markdown."""
+    the performance-profile figure; returns the Markdown. ``root``: the results folder (for the update costs)."""
     parts = []
-    costs = load_update_costs()
+    costs = load_update_costs(root)
     for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID)):
         rows = sweep_rows(runs, method, grid, costs=costs)
         if rows:
