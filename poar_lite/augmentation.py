@@ -70,16 +70,21 @@ class AugmentedPPOConfig(PPOConfig):
             raise ValueError(f"AugmentedPPOConfig.shift_pad must be an int, got {self.shift_pad!r}")
 
 
-class DrACPPO(PPO):
-    """PPO with DrAC's regularisers on randomly shifted frames (its loss on the true frames, as PPO's)."""
+class AugmentedPPO(PPO):
+    """What the two augmented PPOs share: their config, and frames to shift."""
 
-    algorithm = "ppo-drac"
     config_class = AugmentedPPOConfig
 
     def build(self):
         super().build()
         if not self.pixels:
-            raise ValueError("DrAC augments frames: use it with obs_mode='pixels'")
+            raise ValueError(f"{type(self).__name__} shifts frames: use it with obs_mode='pixels'")
+
+
+class DrACPPO(AugmentedPPO):
+    """PPO with DrAC's regularisers on randomly shifted frames (its loss on the true frames, as PPO's)."""
+
+    algorithm = "ppo-drac"
 
     def loss(self, logits, value, batch: dict, index: torch.Tensor):
         loss, metrics = super().loss(logits, value, batch, index)
@@ -90,16 +95,10 @@ class DrACPPO(PPO):
         return loss + self.config.drac_coef * (g_pi + g_v), metrics
 
 
-class NaiveAugmentedPPO(PPO):
+class NaiveAugmentedPPO(AugmentedPPO):
     """The mistake to understand: PPO whose minibatch frames are replaced by shifted ones, ratio included."""
 
     algorithm = "ppo-naive-augment"
-    config_class = AugmentedPPOConfig
-
-    def build(self):
-        super().build()
-        if not self.pixels:
-            raise ValueError("augmentation shifts frames: use it with obs_mode='pixels'")
 
     def minibatch_obs(self, obs: torch.Tensor) -> torch.Tensor:
         return random_shift(obs, self.config.shift_pad, self.generator)
