@@ -15,6 +15,11 @@ _UPDATE = '''def poar_update(rl_loss, srl_loss, shared, optimizer_1, optimizer_2
 
 WRONG = {
     "06-joint-step": [
+        # the shortcut: the library's joint step, with no gradient clipping
+        '''def poar_update(rl_loss, srl_loss, shared, optimizer_1, optimizer_2, alpha):
+    from poar_lite.poar import poar_step
+    poar_step(rl_loss, srl_loss, optimizer_1, optimizer_2, shared, alpha, float("inf"))
+''',
         # alpha forgotten: optimizer 1 follows the full RL gradient on phi
         _UPDATE.format(rl="grad", srl="grad"),
         # alpha on every parameter of optimizer 1, PPO's heads included
@@ -62,6 +67,14 @@ WRONG = {
         _UPDATE.format(rl="alpha * grad if p in shared else grad", srl="grad"),
     ],
     "06-adam-step": [
+        # the shortcut: one step of torch's Adam from zero state
+        '''def adam_step(grad, lr, eps):
+    probe = torch.zeros_like(grad, requires_grad=True)
+    optimizer = torch.optim.Adam([probe], lr=lr, eps=eps)
+    probe.grad = grad.clone()
+    optimizer.step()
+    return probe.detach()
+''',
         # SGD's step: lr g, no normalisation
         '''def adam_step(grad, lr, eps):
     return -lr * grad
@@ -89,6 +102,10 @@ WRONG = {
 ''',
     ],
     "06-paper-srl-lr": [
+        # the shortcut: the library's schedule in its "paper" form
+        '''def paper_srl_lr(lr2_0, update, n_updates, beta=20.0):
+    return srl_learning_rate("paper", lr2_0, update, n_updates, beta)
+''',
         # the original code's decaying form instead of the printed one
         '''def paper_srl_lr(lr2_0, update, n_updates, beta=20.0):
     return float(lr2_0 * np.exp(-beta * (update - 1) / n_updates))

@@ -2,6 +2,12 @@
 
 WRONG = {
     "09-normalised-regrets": [
+        # the shortcut: the tuned tier's function of the same name (its default seeds are 0-9, so pass none)
+        '''def normalised_regrets(runs, env, label, reference="ppo-pixels", budget=None):
+    from poar_lite.experiments import tiers
+    return tiers.normalised_regrets(runs, env, label, seeds=None, reference=reference, reference_seeds=None,
+                                    budget=budget)
+''',
         # not normalised: the raw regrets, in return x steps
         '''def normalised_regrets(runs, env, label, reference="ppo-pixels", budget=None):
     return np.array([one.regret(budget) for one in select(runs, env, label)])
