@@ -44,6 +44,7 @@ def test_sweep_rows_normalise_by_the_methods_own_paper_setting_and_pick_the_chea
     assert tiers.pick(rows).label == "ppo-pixels_e10m8_lr0.00025"  # within 5% of the best, and cheaper
     assert tiers.pick(rows, tolerance=0.0).label == "ppo-pixels_e10m32_lr0.00025"
     assert "**(picked)**" in tiers.sweep_markdown(rows)
+    assert "**(picked)**" not in tiers.sweep_markdown(rows[:2], complete=False)
     with pytest.raises(ValueError, match="train the sweep"):
         tiers.pick([])
 
@@ -84,3 +85,10 @@ def test_the_stored_sweep_still_picks_the_tuned_settings(method):
     rows = tiers.sweep_rows(_stored_runs(), method, grid, costs=tiers.load_update_costs())
     assert len(rows) == len(grid), f"the sweep of {method} is incomplete in data/results: {len(rows)} of {len(grid)}"
     assert tiers.pick(rows).setting == tuple(sweep.TUNED[method])
+
+
+def test_a_method_the_cost_table_lacks_falls_back_to_the_runs_wall_times():
+    paper = sweep.update_label("ppo-pixels", *sweep.PAPER_UPDATE)
+    runs = [_run(env, paper, seed, 0.5, 0.002) for env in sweep.SWEEP_ENVS for seed in sweep.SWEEP_SEEDS]
+    rows = tiers.sweep_rows(runs, "ppo-pixels", [sweep.PAPER_UPDATE], costs={"ppo-gt": {"4x4": 1.0}})
+    assert [row.wall_s for row in rows] == pytest.approx([200.0])

@@ -141,8 +141,8 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
     """Every setting of ``grid`` that has runs on all ``tasks``, each task's regrets normalised by the same
     method's paper setting on the same seeds (the sweep then says how far tuning moves each method from the
     paper's setting). ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per
-    update there times the updates of a run (measured side by side, so fair between settings), else the mean wall
-    time of the sweep's runs of the same shape."""
+    update there times the updates of a run (measured side by side, so fair between settings), else (a method or
+    shape it has not timed) the mean wall time of the sweep's runs of the same shape."""
     reference = label_of(method, *PAPER_UPDATE)
     # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
     # every setting with the same two, which evens out the load of whatever else ran beside the sweep
@@ -162,7 +162,7 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
             per_task[task] = float(np.mean(normalised_regrets(runs, task, label, seeds, reference, seeds)))
             n.append(len(chosen))
         else:
-            if costs is not None:
+            if costs is not None and f"{setting[0]}x{setting[1]}" in costs.get(method, {}):
                 wall = cost_of(costs, method, setting) * -(-SWEEP_STEPS // 1024)  # 8 x 128 steps an update
             else:
                 wall = float(np.mean(walls_by_shape[tuple(setting[:2])]))
@@ -181,8 +181,9 @@ def pick(rows: list[SweepRow], tolerance: float = TOLERANCE) -> SweepRow:
     return min(good, key=lambda row: row.wall_s)
 
 
-def sweep_markdown(rows: list[SweepRow], title: str = "") -> str:
-    picked = pick(rows) if rows else None
+def sweep_markdown(rows: list[SweepRow], title: str = "", complete: bool = True) -> str:
+    """The sweep as a table, best first; ``complete``: every setting has its runs (only then is one marked picked)."""
+    picked = pick(rows) if rows and complete else None
     tasks = list(rows[0].regret) if rows else []
     lines = [f"**{title}**", ""] if title else []
     paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None)
@@ -220,8 +221,10 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
     for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID)):
         rows = sweep_rows(runs, method, grid, costs=costs)
         if rows:
+            left = "" if len(rows) == len(grid) else f" (incomplete: {len(rows)} of {len(grid)} settings, no pick yet)"
             parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
-                                              f"task / {method}'s at the paper's setting, same seeds"))
+                                              f"task / {method}'s at the paper's setting, same seeds{left}",
+                                        complete=len(rows) == len(grid)))
     rows = headline(runs)
     versus = versus_label()
     if rows and any(label == versus for _, label in rows):
