@@ -1,7 +1,7 @@
 """Words of Markdown per notebook, and the README's length: ``python tests/markdown_words.py``.
 
 The course aims at 2,500 words of Markdown at most per notebook (a short motivation, the equation, the code, what
-the output shows) and a README of about 150 lines; ``test_links.py`` holds the bars.
+the output shows) and a README of about 150 lines; this prints where each stands, marking what is over.
 """
 from __future__ import annotations
 
