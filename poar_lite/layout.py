@@ -43,7 +43,8 @@ class PriorSpec:
         return f"{self.name}:{weight}" + ("" if self.dim is None else f":{self.dim}")
 
 
-def _parse_item(text: str, index: int) -> PriorSpec:
+def parse_item(text: str, index: int) -> PriorSpec:
+    """One ``name:weight:dim`` item (``index``: its place in the layout, for the error message) as a PriorSpec."""
     parts = text.split(":")
     if len(parts) not in (2, 3):
         raise ValueError(f"layout item {index} '{text}': expected name:weight:dim (or name:weight), e.g. 'forward:1:10'")
@@ -74,7 +75,7 @@ class StateLayout:
 
     def __init__(self, priors: Sequence[PriorSpec] | str, mode: str = "split", state_dim: int | None = None):
         if isinstance(priors, str):
-            priors = [_parse_item(item, i) for i, item in enumerate(priors.split(), start=1)]
+            priors = [parse_item(item, i) for i, item in enumerate(priors.split(), start=1)]
         if mode not in LAYOUT_MODES:
             raise ValueError(f"layout mode must be one of {LAYOUT_MODES}, got {mode!r}")
         priors = tuple(priors)
