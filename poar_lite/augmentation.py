@@ -9,6 +9,8 @@
 * ``DrACPPO``: Raileanu et al. 2021 (DrAC) keep PPO's loss on the true frames and add two regularisers on augmented
   ones, each against a stopped gradient: G_pi = KL(pi(.|o) || pi(.|aug(o))) and G_V = (V(aug(o)) - V(o))^2, weighted
   by ``drac_coef``: L = L_PPO + alpha_r (G_pi + G_V).
+* ``DrACPOAR``: POAR whose RL loss carries DrAC's regularisers; like the rest of L_RL, their gradient reaches the
+  shared encoder scaled by alpha (and not at all with alpha = 0).
 """
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 import torch
 
 from .common.checks import check_fields
+from .poar import POAR, POARConfig
 from .ppo import PPO, PPOConfig
 
 
@@ -70,6 +73,11 @@ class AugmentedPPOConfig(PPOConfig):
             raise ValueError(f"AugmentedPPOConfig.shift_pad must be an int, got {self.shift_pad!r}")
 
 
+@dataclass
+class AugmentedPOARConfig(AugmentedPPOConfig, POARConfig):
+    """POAR's settings and the augmentation's."""
+
+
 class AugmentedPPO(PPO):
     """What the two augmented PPOs share: their config, and frames to shift."""
 
@@ -81,18 +89,40 @@ class AugmentedPPO(PPO):
             raise ValueError(f"{type(self).__name__} shifts frames: use it with obs_mode='pixels'")
 
 
+def with_drac(learner, loss, metrics: dict, logits, value, batch: dict, index: torch.Tensor, detach_states=False):
+    """``loss`` + alpha_r (G_pi + G_V) on shifted copies of the minibatch's frames ``batch["obs"][index]``;
+    ``detach_states``: the shifted frames' states carry no gradient to the encoder. Returns (loss, metrics)."""
+    obs = batch["obs"].index_select(0, index.to(batch["obs"].device)).to(learner.device)
+    states = learner.agent.encoder(random_shift(obs, learner.config.shift_pad, learner.generator))
+    aug_logits, aug_value = learner.agent.heads(states.detach() if detach_states else states)
+    g_pi, g_v = drac_regularisers(logits, value, aug_logits, aug_value)
+    metrics.update({"losses/drac_policy": g_pi.item(), "losses/drac_value": g_v.item()})
+    return loss + learner.config.drac_coef * (g_pi + g_v), metrics
+
+
 class DrACPPO(AugmentedPPO):
     """PPO with DrAC's regularisers on randomly shifted frames (its loss on the true frames, as PPO's)."""
 
     algorithm = "ppo-drac"
 
     def loss(self, logits, value, batch: dict, index: torch.Tensor):
-        loss, metrics = super().loss(logits, value, batch, index)
-        obs = batch["obs"].index_select(0, index.to(batch["obs"].device))
-        aug_logits, aug_value, _ = self.agent(random_shift(obs, self.config.shift_pad, self.generator))
-        g_pi, g_v = drac_regularisers(logits, value, aug_logits, aug_value)
-        metrics.update({"losses/drac_policy": g_pi.item(), "losses/drac_value": g_v.item()})
-        return loss + self.config.drac_coef * (g_pi + g_v), metrics
+        return with_drac(self, *super().loss(logits, value, batch, index), logits, value, batch, index)
+
+
+class DrACPOAR(POAR):
+    """POAR with DrAC's regularisers in its RL loss (its priors and their optimizer as POAR's)."""
+
+    algorithm = "poar-drac"
+    config_class = AugmentedPOARConfig
+
+    def build(self):
+        super().build()
+        if not self.pixels:
+            raise ValueError("DrACPOAR shifts frames: use it with obs_mode='pixels'")
+
+    def loss(self, logits, value, batch: dict, index: torch.Tensor):
+        return with_drac(self, *super().loss(logits, value, batch, index), logits, value, batch, index,
+                         detach_states=self.config.alpha == 0)
 
 
 class NaiveAugmentedPPO(AugmentedPPO):

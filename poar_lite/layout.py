@@ -10,8 +10,9 @@ slice::
     autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10
     -> autoencoder s[0:200], reward s[0:200], inverse s[200:220], forward s[220:230]; state_dim 230
 
-Priors: ``autoencoder`` (alias ``reconstruction``), ``forward``, ``inverse``, ``reward`` and ``domain`` (alias
-``domain_resemblance``, the MMD to expert coordinates: its dim must be the coordinates' dim).
+Priors: ``autoencoder`` (alias ``reconstruction``), ``forward``, ``inverse``, ``reward``, ``domain`` (alias
+``domain_resemblance``, the MMD to expert coordinates: its dim must be the coordinates' dim) and ``self_predictive``
+(alias ``spr``, K-step prediction of a moving-average encoder's states, ``self_predictive.py``).
 """
 from __future__ import annotations
 
@@ -23,8 +24,8 @@ import numpy as np
 
 #: the original's split layout, POAR's and the decoupled baseline's default
 DEFAULT_LAYOUT = "autoencoder:1:200 reward:5:-1 inverse:2:20 forward:1:10"
-PRIOR_NAMES = ("autoencoder", "forward", "inverse", "reward", "domain")
-PRIOR_ALIASES = {"reconstruction": "autoencoder", "domain_resemblance": "domain"}
+PRIOR_NAMES = ("autoencoder", "forward", "inverse", "reward", "domain", "self_predictive")
+PRIOR_ALIASES = {"reconstruction": "autoencoder", "domain_resemblance": "domain", "spr": "self_predictive"}
 LAYOUT_MODES = ("split", "combined")
 SHARE_PREVIOUS = -1
 

@@ -172,6 +172,7 @@ class POAR(PPO):
                  if name != "obs"}
         obs_shape, width = rollout.obs.shape[2:], cfg.srl_window
         all_frames = rollout.obs.reshape(-1, *obs_shape)  # (T + 1) N frames; row t N + i is env i's frame t
+        batch["obs"] = all_frames  # on the CPU; its first T N rows are the flat batch's frames, in the same order
         logs = []
         for _ in range(cfg.n_epochs):
             for env, start in window_minibatches(N, T, width, cfg.n_minibatches, self.generator):
@@ -194,6 +195,7 @@ class POAR(PPO):
                 self.check_finite(srl_loss, "SRL loss")
                 poar_step(rl_loss, srl_loss, self.optimizers["rl"], self.optimizers["srl"], self.shared, cfg.alpha,
                           cfg.max_grad_norm)
+                self.srl.after_step()
                 metrics["srl/total"] = srl_loss.item()
                 metrics.update({f"srl/{name}": loss.item() for name, loss in losses.items()})
                 logs.append(metrics)

@@ -25,6 +25,7 @@ from .inverse import INVERSE_LOSSES, InverseModel
 from .layout import DEFAULT_LAYOUT, PriorSpec, StateLayout
 from .mmd import DEFAULT_BANDWIDTHS, mmd2
 from .reward import REWARD_LOSSES, RewardModel
+from .self_predictive import TARGETS as SELF_PREDICTIVE_TARGETS, SelfPredictiveModel
 
 #: what the domain prior pulls towards the experts' coordinates: the encoder's state (paper) or f(s_t, a_t) (original)
 DOMAIN_TARGETS = ("state", "forward")
@@ -43,6 +44,13 @@ class SRLConfig:
     """inverse model loss: None (cross-entropy for discrete actions) or "original" (MSE on softmax, as the original)"""
     reward_loss: str = "sign"
     """reward model loss: "sign" (3 classes -1/0/+1), "mse" (regression), or "original" (10-class, merges -1 and 0)"""
+    spr_horizon: int = 5
+    """the self-predictive prior's K, steps predicted ahead (at most the window its frames come in)"""
+    spr_tau: float = 0.99
+    """the self-predictive prior's moving-average rate for its target encoder (0: a fresh copy at every step)"""
+    spr_target: str = "ema"
+    """the self-predictive prior's targets: "ema" (a moving average of phi, no gradient) or "online" (phi itself,
+    with gradients: the version that collapses)"""
 
     def __post_init__(self):
         name = type(self).__name__
@@ -51,6 +59,11 @@ class SRLConfig:
         if self.inverse_loss is not None:
             check_choice(f"{name}.inverse_loss", self.inverse_loss, INVERSE_LOSSES)
         check_choice(f"{name}.reward_loss", self.reward_loss, REWARD_LOSSES)
+        check_choice(f"{name}.spr_target", self.spr_target, SELF_PREDICTIVE_TARGETS)
+        if isinstance(self.spr_horizon, bool) or not isinstance(self.spr_horizon, int) or self.spr_horizon < 1:
+            raise ValueError(f"{name}.spr_horizon must be a positive int, got {self.spr_horizon!r}")
+        if not (isinstance(self.spr_tau, (int, float)) and 0 <= self.spr_tau < 1):
+            raise ValueError(f"{name}.spr_tau must be a number in [0, 1), got {self.spr_tau!r}")
         super().__post_init__()
 
     def state_layout(self) -> StateLayout:
@@ -64,13 +77,16 @@ class SRLModel(nn.Module):
     ``state_dim`` build the layout). ``inverse_loss`` / ``reward_loss``: see ``inverse.py`` / ``reward.py``.
     ``head_hidden``: hidden widths per prior head, e.g. ``{"forward": (64,)}``, overriding the heads' defaults
     (forward and inverse linear, reward one layer of 64). ``mlp_hidden``: the MLP encoder / decoder for vectors.
+    ``spr``: the self-predictive prior's ``horizon``, ``tau`` and ``target`` (``self_predictive.py``); with that
+    prior, call ``after_step`` after every optimizer step, which moves its target encoder.
     """
 
     def __init__(self, observation_space: gym.Space, action_space: gym.Space,
                  layout: StateLayout | str | Sequence[PriorSpec], state_dim: int | None = None,
                  mode: str | None = None, inverse_loss: str | None = None, reward_loss: str = "sign",
                  head_hidden: dict | None = None, mlp_hidden: Sequence[int] = (64, 64),
-                 mmd_bandwidths: Sequence[float] = DEFAULT_BANDWIDTHS, domain_on: str = "state"):
+                 mmd_bandwidths: Sequence[float] = DEFAULT_BANDWIDTHS, domain_on: str = "state",
+                 spr: dict | None = None):
         super().__init__()
         if domain_on not in DOMAIN_TARGETS:
             raise ValueError(f"domain_on={domain_on!r}; choose one of {DOMAIN_TARGETS}")
@@ -99,6 +115,9 @@ class SRLModel(nn.Module):
                               if "inverse" in layout else None)
         self.reward_model = (RewardModel(width["reward"], loss=reward_loss, **hidden["reward"])
                              if "reward" in layout else None)
+        self.self_predictive = (SelfPredictiveModel(self.encoder, layout.slices["self_predictive"], action_space,
+                                                    **(spr or {}))
+                                if "self_predictive" in layout else None)
         if "domain" in layout and domain_on == "forward" and (
                 self.forward_model is None or layout.slices["domain"] != layout.slices["forward"]):
             raise ValueError("domain_on='forward' applies the MMD to the forward model's prediction: the layout needs a "
@@ -109,7 +128,13 @@ class SRLModel(nn.Module):
                     domain_on: str = "state") -> "SRLModel":
         """The SRL model a POAR or decoupled config describes, for an env's spaces."""
         return cls(observation_space, action_space, cfg.state_layout(), inverse_loss=cfg.inverse_loss,
-                   reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden, domain_on=domain_on)
+                   reward_loss=cfg.reward_loss, mlp_hidden=cfg.mlp_hidden, domain_on=domain_on,
+                   spr={"horizon": cfg.spr_horizon, "tau": cfg.spr_tau, "target": cfg.spr_target})
+
+    def after_step(self) -> None:
+        """What follows each optimizer step of the SRL model: the self-predictive prior's target moves (if any)."""
+        if self.self_predictive is not None:
+            self.self_predictive.update_target()
 
     # -- inputs ---------------------------------------------------------------------------------------------------
     @property
@@ -157,9 +182,13 @@ class SRLModel(nn.Module):
             # o_t is always a real frame; o_t+1 of a masked transition may be a placeholder, so it is masked too
             losses["autoencoder"] = 0.5 * (reconstruction_loss(decoded[:batch], obs)
                                            + reconstruction_loss(decoded[batch:], next_obs, mask))
-        losses.update(self._transition_losses(states[:batch], states[batch:], self._actions(actions),
-                                              self._floats(rewards), self._floats(mask), states[:batch],
-                                              domain_samples))
+        actions, mask = self._actions(actions), self._floats(mask)
+        losses.update(self._transition_losses(states[:batch], states[batch:], actions,
+                                              self._floats(rewards), mask, states[:batch], domain_samples))
+        if self.self_predictive is not None:  # each transition a sequence of two frames: one step ahead
+            losses["self_predictive"] = self.self_predictive.loss(
+                torch.stack([states[:batch], states[batch:]], 1), torch.stack([obs, next_obs], 1), actions[:, None],
+                None if mask is None else mask[:, None])
         return self._weighted(losses)
 
     def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None):
@@ -217,6 +246,8 @@ class SRLModel(nn.Module):
         flat = (lambda v: None if v is None else v.reshape(n_seq * steps, *v.shape[2:]))
         losses.update(self._transition_losses(state_t, state_next, flat(actions), flat(rewards), flat(mask),
                                               flat_states, domain_samples))
+        if self.self_predictive is not None:
+            losses["self_predictive"] = self.self_predictive.loss(states, obs_seq, actions, mask)
         return self._weighted(losses)
 
     def _transition_losses(self, state, next_state, actions, rewards, mask, frame_states, domain_samples):

@@ -137,6 +137,7 @@ def train_srl(model: SRLModel, data: Transitions, steps: int = 1000, batch_size:
         optimizer.zero_grad(set_to_none=True)
         total.backward()
         optimizer.step()
+        model.after_step()
         history["total"][step] = total.item()
         for name, value in losses.items():
             history[name][step] = value.item()

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import torch
 
-from poar_lite.augmentation import (AugmentedPPOConfig, DrACPPO, NaiveAugmentedPPO, drac_regularisers,
-                                    random_shift)
+from poar_lite.augmentation import (AugmentedPOARConfig, AugmentedPPOConfig, DrACPOAR, DrACPPO, NaiveAugmentedPPO,
+                                    drac_regularisers, random_shift)
 
 
 def _frames(B=3, H=6, W=5, C=3, dtype=torch.uint8):
@@ -92,3 +92,22 @@ def test_the_naive_ratio_is_not_one_before_the_first_step_and_drac_keeps_it(smal
 def test_augmentation_refuses_vector_observations(small):
     with pytest.raises(ValueError, match="pixels"):
         DrACPPO("poar_lite/MobileRobot-v0", AugmentedPPOConfig(**{**small, "env_kwargs": {"obs_mode": "state"}}))
+
+
+def test_poar_with_drac_trains_and_keeps_the_rl_gradient_off_phi_at_alpha_zero(small_poar):
+    """DrAC's terms are part of L_RL: at alpha = 0 they must not reach the encoder (L_RL stops at a detached
+    state), at alpha > 0 they do; either way the heads see them, and a short run trains."""
+    env = "poar_lite/MobileRobot-v0"
+    for alpha, reaches_phi in ((0.0, False), (1e-3, True)):
+        model = DrACPOAR(env, AugmentedPOARConfig(**{**small_poar, "alpha": alpha}, drac_coef=1.0))
+        rollout = model.collect_rollout()
+        batch = rollout.flat(*model.advantages(rollout))
+        index = torch.arange(len(batch["actions"]))
+        logits, value = model.agent.heads(model.srl.encoder(batch["obs"][index]).detach())
+        loss, metrics = model.loss(logits, value, batch, index)
+        loss.backward()
+        assert metrics["losses/drac_value"] >= 0
+        assert any(p.grad is not None for p in model.srl.encoder.parameters()) == reaches_phi, alpha
+        assert all(p.grad is not None for p in model.agent.value_head.parameters())
+    model.learn(small_poar["n_envs"] * small_poar["n_steps"])
+    assert np.isfinite(model.history[-1]["losses/drac_policy"])

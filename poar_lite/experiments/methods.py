@@ -12,8 +12,12 @@ name                   what it is
 ``poar-combined``      POAR with every prior on the whole state
 ``a2c-pixels``         Stable-Baselines3's A2C from pixels on our CNN (Table 1's A2C; ``baselines.py``)
 ``ppo-lstm-pixels``    sb3-contrib's RecurrentPPO from pixels on our CNN (Table 1's PPO with an LSTM policy)
+``poar-split-spr``     POAR with the self-predictive prior in place of forward + inverse (``self_predictive.py``)
+``poar-combined-spr``  the same, every prior on the whole state
+``decoupled-*-spr``    the decoupled baseline with that layout, split or combined
 ``ppo-pixels-drac``    pixel PPO with DrAC's regularisers on randomly shifted frames (``augmentation.py``)
 ``ppo-pixels-naive``   pixel PPO with shifted frames inside its ratio: the mistake DrAC avoids
+``poar-split-drac``    POAR (split) with DrAC's regularisers in its RL loss
 =====================  ==========================================================================
 
 The last two need ``pip install -e '.[bench]'``; without it their runs fail with that message and the others go on.
@@ -22,7 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from ..augmentation import AugmentedPPOConfig, DrACPPO, NaiveAugmentedPPO
+from ..augmentation import AugmentedPOARConfig, AugmentedPPOConfig, DrACPOAR, DrACPPO, NaiveAugmentedPPO
 from ..decoupled import Decoupled, DecoupledConfig
 from .baselines import A2CBaseline, A2CConfig, LSTMBaseline, LSTMConfig
 from ..layout import DEFAULT_LAYOUT
@@ -38,6 +42,8 @@ def combined_layout(split_layout: str) -> str:
 #: the same priors and weights as the split default, every one on all 230 dims of s
 COMBINED_LAYOUT = combined_layout(DEFAULT_LAYOUT)
 COMBINED_STATE_DIM = 230
+#: the self-predictive prior takes the slice of forward and inverse (10 + 20 dims), the other priors stay
+SPR_LAYOUT = "autoencoder:1:200 reward:5:-1 self_predictive:1:30"
 
 #: name -> (class, config class, config overrides, env kwargs)
 METHODS = {
@@ -49,10 +55,17 @@ METHODS = {
     "poar-split": (POAR, POARConfig, {"mode": "split"}, {}),
     "poar-combined": (POAR, POARConfig,
                       {"mode": "combined", "layout": COMBINED_LAYOUT, "state_dim": COMBINED_STATE_DIM}, {}),
+    "poar-split-spr": (POAR, POARConfig, {"mode": "split", "layout": SPR_LAYOUT}, {}),
+    "poar-combined-spr": (POAR, POARConfig, {"mode": "combined", "layout": combined_layout(SPR_LAYOUT),
+                                             "state_dim": COMBINED_STATE_DIM}, {}),
+    "decoupled-split-spr": (Decoupled, DecoupledConfig, {"mode": "split", "layout": SPR_LAYOUT}, {}),
+    "decoupled-combined-spr": (Decoupled, DecoupledConfig, {"mode": "combined", "layout": combined_layout(SPR_LAYOUT),
+                                                            "state_dim": COMBINED_STATE_DIM}, {}),
     "a2c-pixels": (A2CBaseline, A2CConfig, {}, {}),
     "ppo-lstm-pixels": (LSTMBaseline, LSTMConfig, {}, {}),
     "ppo-pixels-drac": (DrACPPO, AugmentedPPOConfig, {}, {}),
     "ppo-pixels-naive": (NaiveAugmentedPPO, AugmentedPPOConfig, {}, {}),
+    "poar-split-drac": (DrACPOAR, AugmentedPOARConfig, {"mode": "split"}, {}),
 }
 
 
