@@ -20,6 +20,9 @@ parts:
     chapters:
       - file: notebooks/09_results
       - file: notebooks/10_mujoco_arm
+  - caption: After POAR
+    chapters:
+      - file: notebooks/11_after_poar
   - caption: Reference
     chapters:
       - file: notebooks/symbols

@@ -3,7 +3,8 @@
 The course's concepts, one file each (the notebook that teaches it in brackets): ``encoder`` phi and
 ``autoencoder`` psi (01); the priors ``forward``, ``inverse``, ``reward`` (02); ``layout`` and ``srl``, the SRL model
 (02, 03), trained offline by ``srl_training``; ``ppo`` (04); ``decoupled`` (05); ``poar`` and ``schedules`` (06);
-``mmd`` and ``demos`` (07); ``state_graph`` (08); ``metrics`` (01-02, 09). The machinery lives apart: ``common/``
+``mmd`` and ``demos`` (07); ``state_graph`` (08); ``metrics`` (01-02, 09); ``augmentation`` and
+``self_predictive``, what came after POAR (11). The machinery lives apart: ``common/``
 (the training loop, checkpoints, checks, speed-ups), ``experiments/`` (methods by name, run folders, the grid,
 results, evaluation, the command line) and ``bench/`` (the benchmarks).
 
@@ -11,6 +12,7 @@ Importing the package registers the three robot environments with Gymnasium
 (``poar_lite/MobileRobot-v0``, ``poar_lite/OmniRobotCircle-v0``, ``poar_lite/ArmButton-v0``).
 """
 from . import envs  # noqa: F401  (registers the environments)
+from .augmentation import DrACPOAR, DrACPPO, NaiveAugmentedPPO, drac_regularisers, random_shift
 from .autoencoder import MLPDecoder, PixelDecoder, make_decoder, reconstruction_loss
 from .common.checkpoints import read as read_checkpoint
 from .common.learner import Learner, NonFiniteLossError
@@ -26,6 +28,7 @@ from .mmd import gaussian_kernel_matrix, mmd2
 from .poar import POAR, POARConfig, poar_step
 from .ppo import PPO, PPOConfig, Rollout, clipped_losses, gae
 from .reward import RewardModel
+from .self_predictive import SelfPredictiveModel, ema_update
 from .schedules import rl_learning_rate, srl_learning_rate
 from .srl import SRLConfig, SRLModel
 from .srl_training import Transitions, collect_random_transitions, train_srl
@@ -42,4 +45,6 @@ __all__ = [
     "gaussian_kernel_matrix", "Demonstrations", "demo_path", "load_demos", "Transitions",
     "collect_random_transitions", "train_srl", "rl_learning_rate", "srl_learning_rate", "ground_truth_correlation",
     "knn_mse", "policy_regret", "StateGraph", "METHODS", "make_model", "method_config", "read_checkpoint",
+    "random_shift", "drac_regularisers", "DrACPPO", "NaiveAugmentedPPO", "DrACPOAR", "SelfPredictiveModel",
+    "ema_update",
 ]

@@ -33,12 +33,15 @@ class DecoupledConfig(SRLConfig, PPOConfig):
     """transitions per SRL step"""
     pretrain_learning_rate: float = 5e-4
     """Adam step size of the SRL stage"""
+    pretrain_reconstruct_every: int = 1
+    """decode every k-th frame of an SRL batch (POAR's ``reconstruct_every``; the decoder is most of the stage's
+    time, and 2 keeps the loss an unbiased estimate of the same one; 1, the original's, decodes all)"""
 
     def __post_init__(self):
         super().__post_init__()  # SRLConfig's (the layout sets state_dim), then PPOConfig's
         if "domain" in self.state_layout():
             raise ValueError("DecoupledConfig.layout: the domain prior is only wired into POAR")
-        for name in ("pretrain_episodes", "pretrain_steps", "pretrain_batch_size"):
+        for name in ("pretrain_episodes", "pretrain_steps", "pretrain_batch_size", "pretrain_reconstruct_every"):
             check_positive_int(f"DecoupledConfig.{name}", getattr(self, name))
 
 
@@ -81,7 +84,8 @@ class Decoupled(PPO):
                                           **cfg.env_kwargs)
         self.srl.encoder.requires_grad_(True)
         history = train_srl(self.srl, data, steps=cfg.pretrain_steps, batch_size=cfg.pretrain_batch_size,
-                            lr=cfg.pretrain_learning_rate, seed=cfg.seed, progress_bar=progress_bar)
+                            lr=cfg.pretrain_learning_rate, seed=cfg.seed, progress_bar=progress_bar,
+                            reconstruct_every=cfg.pretrain_reconstruct_every)
         self.srl.encoder.requires_grad_(False)
         self.pretrained = True
         self.pretrain_history = {name: [float(v) for v in values] for name, values in history.items()}

@@ -191,13 +191,15 @@ class SRLModel(nn.Module):
                 None if mask is None else mask[:, None])
         return self._weighted(losses)
 
-    def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None):
+    def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None,
+                           reconstruct_every: int = 1):
         """L_SRL on consecutive frames, each encoded and decoded once: s_t and s_t+1 are slices of the same states.
 
         One sequence: ``obs_seq`` ``(T+1, *obs_shape)``, ``actions`` ``(T,)``/``(T, A)``, ``rewards`` ``(T,)``,
         ``mask`` ``(T,)`` (transition t goes from frame t to frame t+1; false where that crosses a reset, frame t+1
         being the next episode's first). Or N sequences at once: ``(N, T+1, *obs_shape)``, ``(N, T)``, ... .
-        Reconstruction averages over all N (T+1) frames, each a real observation. Returns ``(total, {name: loss})``.
+        Reconstruction averages over all N (T+1) frames, each a real observation (every k-th with
+        ``reconstruct_every=k``, see ``loss_on_states``). Returns ``(total, {name: loss})``.
         """
         obs_seq = self._obs(obs_seq)
         actions, rewards, mask = self._actions(actions), self._floats(rewards), self._floats(mask)
@@ -217,7 +219,7 @@ class SRLModel(nn.Module):
                                  f"for obs_seq {tuple(obs_seq.shape)}, got {tuple(values.shape)}")
         frames = obs_seq.reshape(n_seq * n_frames, *obs_shape)
         states = self.encoder(frames).view(n_seq, n_frames, self.state_dim)
-        return self.loss_on_states(states, obs_seq, actions, rewards, mask, domain_samples)
+        return self.loss_on_states(states, obs_seq, actions, rewards, mask, domain_samples, reconstruct_every)
 
     def loss_on_states(self, states, obs_seq, actions, rewards, mask=None, domain_samples=None,
                        reconstruct_every: int = 1):

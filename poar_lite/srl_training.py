@@ -110,13 +110,15 @@ def sample_windows(n_transitions: int, batch_size: int, window: int, rng: np.ran
 
 
 def train_srl(model: SRLModel, data: Transitions, steps: int = 1000, batch_size: int = 256, lr: float = 5e-4,
-              seed: int = 0, window: int = 8, domain_samples=None, progress_bar: bool = True) -> dict:
+              seed: int = 0, window: int = 8, domain_samples=None, progress_bar: bool = True,
+              reconstruct_every: int = 1) -> dict:
     """Fit ``model`` to ``data`` with Adam for ``steps`` steps; returns {"total" and each prior: (steps,) losses}.
 
     A batch is ``batch_size // window`` random windows of ``window`` consecutive transitions, so every frame is
     encoded once per batch (``SRLModel.loss_from_sequence``): a batch of 256 transitions in windows of 8 costs 288
     frames, not 512. Shorter windows give more varied batches, longer ones cheaper batches.
-    Transitions across a reset are masked out. Same model initialisation and seed, same result.
+    Transitions across a reset are masked out. ``reconstruct_every=k`` decodes every k-th frame of a batch (the
+    decoder is most of a step's cost; ``SRLModel.loss_on_states``). Same model initialisation and seed, same result.
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise ValueError(f"steps must be a positive integer, got {steps!r}")
@@ -133,7 +135,7 @@ def train_srl(model: SRLModel, data: Transitions, steps: int = 1000, batch_size:
         frames = np.concatenate([transitions, transitions[:, -1:] + 1], axis=1)  # (windows, window + 1)
         total, losses = model.loss_from_sequence(data.obs[frames], data.actions[transitions],
                                                  data.rewards[transitions], data.valid[transitions],
-                                                 domain_samples=domain_samples)
+                                                 domain_samples=domain_samples, reconstruct_every=reconstruct_every)
         optimizer.zero_grad(set_to_none=True)
         total.backward()
         optimizer.step()

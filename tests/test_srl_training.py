@@ -89,12 +89,12 @@ class MaskSpy(SRLModel):
     data = None
     masks: list
 
-    def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None):
+    def loss_from_sequence(self, obs_seq, actions, rewards, mask=None, domain_samples=None, **kwargs):
         self.masks.append(np.asarray(mask))
         for window_obs, window_mask in zip(np.asarray(obs_seq), np.asarray(mask)):
             start = int(np.flatnonzero((self.data.obs == window_obs[0]).all(1))[0])
             np.testing.assert_array_equal(window_mask, self.data.valid[start:start + len(window_mask)])
-        return super().loss_from_sequence(obs_seq, actions, rewards, mask, domain_samples)
+        return super().loss_from_sequence(obs_seq, actions, rewards, mask, domain_samples, **kwargs)
 
 
 def test_train_srl_is_deterministic_and_masks_resets():
@@ -111,6 +111,23 @@ def test_train_srl_is_deterministic_and_masks_resets():
     spied = train_srl(model, data, steps=20, batch_size=32, window=8, seed=2, progress_bar=False)
     assert len(model.masks) == 20 and len(spied["total"]) == 20
     assert any((~m).any() for m in model.masks)  # some windows did cross a reset and were masked
+
+
+def test_reconstruct_every_decodes_every_kth_frame_of_a_batch():
+    data = collect_random_transitions("poar_lite/MobileRobot-v0", 40, seed=0, image_size=36)
+    env = gym.make("poar_lite/MobileRobot-v0", image_size=36)
+    torch.manual_seed(0)
+    model = SRLModel(env.observation_space, env.action_space, "autoencoder:1:4 inverse:1:2")
+    frames = torch.as_tensor(data.obs[:9])[None]  # one sequence of 9 frames
+    actions, rewards = torch.as_tensor(data.actions[:8])[None], torch.as_tensor(data.rewards[:8])[None]
+    _, every_second = model.loss_from_sequence(frames, actions, rewards, reconstruct_every=2)
+    with torch.no_grad():
+        decoded = model.decoder(model.encode(frames[0, ::2]))
+    from poar_lite.autoencoder import reconstruction_loss
+    torch.testing.assert_close(every_second["autoencoder"], reconstruction_loss(decoded, frames[0, ::2]))
+    _, every_frame = model.loss_from_sequence(frames, actions, rewards)
+    assert every_frame["autoencoder"] != every_second["autoencoder"]
+    torch.testing.assert_close(every_frame["inverse"], every_second["inverse"])
 
 
 # -- learning something real on MobileRobot -------------------------------------------------------------------------

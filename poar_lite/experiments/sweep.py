@@ -7,7 +7,8 @@ gradient steps per sample (the *update intensity*, epochs x minibatches) and wha
 * ``sweep_ppo_gt``: ground-truth PPO over every intensity and three learning rates (each run takes seconds);
 * ``sweep_ppo_pixels``: pixel PPO over a coarser set (each run takes minutes), the paper's setting among them;
 * ``sweep_poar`` / ``sweep_decoupled``: with PPO's tuned update carried over, only their own knobs
-  (POAR: alpha and the lr2 schedule; decoupled: its PPO phase's learning rate).
+  (POAR: alpha and the lr2 schedule; decoupled: its PPO phase's learning rate);
+* ``gt_bound``: tuned ground truth on the random target and the arm; ``after_poar``: notebook 11's methods.
 
 All on reaching (fixed target) and circling, 100k steps, on ``SWEEP_SEEDS``, which no table reports. The pick
 (``pick``) is the cheapest setting whose mean normalised regret is within ``TOLERANCE`` of the best one's, because
@@ -80,10 +81,93 @@ def tuned(seeds=None) -> list[RunSpec]:
             for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
 
 
+def pixel_update() -> tuple:
+    """Pixel PPO's tuned update (epochs, minibatches, lr), which POAR and the decoupled baseline carry over."""
+    if "ppo-pixels" not in TUNED:
+        raise ValueError("pixel PPO's update is not picked yet: run the sweep (python -m poar_lite grid --experiment "
+                         "sweep_ppo_pixels), then write its pick into sweep.TUNED")
+    return TUNED["ppo-pixels"]
+
+
+def srl_label(method: str, update, knob: str) -> str:
+    """The folder name of an SRL method on a PPO update with its own knob: ``poar-split_e10m8_lr0.001_a1_constant``."""
+    return f"{update_label(method, *update)}_{knob}"
+
+
+def poar_knob(alpha: float, schedule: str) -> str:
+    return f"a{alpha:g}_{schedule}"
+
+
+def _poar_spec(experiment, env, method, seed, alpha, schedule, update=None):
+    update = update or pixel_update()
+    return _update_spec(experiment, env, method, seed, update, srl_label(method, update, poar_knob(alpha, schedule)),
+                        alpha=alpha, srl_schedule=schedule)
+
+
+def _decoupled_spec(experiment, env, method, seed, learning_rate):
+    update = (*pixel_update()[:2], learning_rate)
+    # every second frame decoded in the offline stage: the stage is most of the baseline's time (see DecoupledConfig)
+    return _update_spec(experiment, env, method, seed, update, srl_label(method, update, "rec2"),
+                        pretrain_reconstruct_every=2)
+
+
+def sweep_poar(seeds=None) -> list[RunSpec]:
+    """POAR-split on pixel PPO's tuned update, over its own knobs (``POAR_KNOBS``: alpha and the lr2 schedule)."""
+    return [_poar_spec("sweep_poar", env, "poar-split", seed, alpha, schedule)
+            for alpha, schedule in POAR_KNOBS for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
+
+
+def sweep_decoupled(seeds=None) -> list[RunSpec]:
+    """The decoupled baseline (split) on pixel PPO's tuned shape, over its PPO phase's learning rate: its heads
+    learn on a frozen state vector, as ground truth's do, so ground truth's tuned lr is the other candidate."""
+    lrs = sorted({pixel_update()[2], TUNED["ppo-gt"][2]})
+    return [_decoupled_spec("sweep_decoupled", env, "decoupled-split", seed, lr)
+            for lr in lrs for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
+
+
+def gt_bound(seeds=None) -> list[RunSpec]:
+    """Tuned ground-truth PPO on the two other tasks, the random target and the arm (300k steps each, as their
+    pixel rows in the paper's tier), so that the bound is checked on all four tasks."""
+    return [RunSpec(env, "ppo-gt", seed, 300_000, update_label("ppo-gt", *TUNED["ppo-gt"]),
+                    tuple(sorted(dict(zip(("n_epochs", "n_minibatches", "learning_rate"), TUNED["ppo-gt"])).items())),
+                    "gt_bound")
+            for env in ("MobileRobot", "ArmButton") for seed in seeds or TUNED_SEEDS[:3]]
+
+
+#: the methods after POAR (notebook 11) on the tuned update, 5 seeds: augmentation and self-prediction
+AFTER_POAR_SEEDS = TUNED_SEEDS[:5]
+
+
+def after_poar(seeds=None) -> list[RunSpec]:
+    """DrAC's and the naive augmented PPO on pixel PPO's tuned update; POAR with the self-predictive prior in place
+    of forward + inverse, and POAR with DrAC, at POAR's tuned knobs (``TUNED_POAR``, the paper's until picked)."""
+    alpha, schedule = TUNED_POAR
+    specs = [_update_spec("after_poar", env, method, seed, pixel_update())
+             for method in ("ppo-pixels-drac", "ppo-pixels-naive") for env in SWEEP_ENVS
+             for seed in seeds or AFTER_POAR_SEEDS]
+    specs += [_poar_spec("after_poar", env, method, seed, alpha, schedule)
+              for method in ("poar-split-spr", "poar-split-drac") for env in SWEEP_ENVS
+              for seed in seeds or AFTER_POAR_SEEDS]
+    return specs
+
+
+def after_poar_labels() -> list[str]:
+    """The folder names of ``after_poar``'s methods (none until pixel PPO's update is picked)."""
+    if "ppo-pixels" not in TUNED:
+        return []
+    return list(dict.fromkeys(spec.label for spec in after_poar(seeds=AFTER_POAR_SEEDS[:1])))
+
+
 SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_ppo_gt_edge,
-                     "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier, "tuned": tuned}
+                     "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier, "tuned": tuned,
+                     "sweep_poar": sweep_poar, "sweep_decoupled": sweep_decoupled, "gt_bound": gt_bound,
+                     "after_poar": after_poar}
 
 #: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
 TUNED: dict = {"ppo-gt": (10, 4, 3e-3)}
+#: POAR's own knobs in ``sweep_poar``: (alpha, lr2 schedule); the paper's first
+POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
+#: POAR's knobs that its sweep picked (the paper's until it has)
+TUNED_POAR = POAR_KNOBS[0]
 #: further tuned rows that the headline reports (POAR's and decoupled's, on PPO's tuned update)
 TUNED_LABELS: tuple = ()

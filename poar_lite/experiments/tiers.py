@@ -23,7 +23,7 @@ import numpy as np
 from .. import aggregate
 from ..bench.update_cost import cost_of
 from .results import RESULTS, Run, select
-from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE, TUNED,
+from .sweep import (GT_GRID, after_poar_labels, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE, TUNED,
                     TUNED_LABELS, TUNED_SEEDS, update_label)
 
 REFERENCE = "ppo-pixels"
@@ -203,7 +203,7 @@ def headline(runs: list[Run]) -> list[tuple[str, str]]:
     """The headline rows that have runs: ``(tier, label)``, the paper's tier first."""
     rows = [("paper", "ppo-pixels"), ("paper", "ppo-gt")]
     rows += [("tuned", update_label(method, *setting)) for method, setting in TUNED.items()]
-    rows += [("tuned", label) for label in TUNED_LABELS]
+    rows += [("tuned", label) for label in (*TUNED_LABELS, *after_poar_labels())]
     present = {(run.env, run.label) for run in runs if run.seed in TUNED_SEEDS}
     return [(tier, label) for tier, label in rows if any((task, label) in present for task in SWEEP_ENVS)]
 
