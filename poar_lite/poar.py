@@ -161,6 +161,12 @@ class POAR(PPO):
         # the experts' coordinates, read and checked now rather than at the first training step
         self.domain_positions = domain_targets(cfg, self.srl) if "domain" in self.srl.layout else None
 
+    def joint_step(self, rl_loss: torch.Tensor, srl_loss: torch.Tensor) -> None:
+        """One step of both optimizers on a minibatch's two losses (``poar_step``; override to use your own)."""
+        cfg = self.config
+        poar_step(rl_loss, srl_loss, self.optimizers["rl"], self.optimizers["srl"], self.shared, cfg.alpha,
+                  cfg.max_grad_norm)
+
     def optimize(self, rollout: Rollout, advantages, returns, update: int, n_updates: int) -> dict:
         """POAR's minibatch epochs: per minibatch one pass of phi, then L_RL and L_SRL, then ``poar_step``."""
         cfg, (T, N) = self.config, rollout.actions.shape
@@ -193,8 +199,7 @@ class POAR(PPO):
                     states, frames.view(len(env), width + 1, *obs_shape), pick(rollout.actions),
                     pick(rollout.env_rewards), ~pick(rollout.done), drawn, reconstruct_every=cfg.reconstruct_every)
                 self.check_finite(srl_loss, "SRL loss")
-                poar_step(rl_loss, srl_loss, self.optimizers["rl"], self.optimizers["srl"], self.shared, cfg.alpha,
-                          cfg.max_grad_norm)
+                self.joint_step(rl_loss, srl_loss)
                 self.srl.after_step()
                 metrics["srl/total"] = srl_loss.item()
                 metrics.update({f"srl/{name}": loss.item() for name, loss in losses.items()})
