@@ -78,3 +78,88 @@ def chance_cross_entropy(counts):
 ''',
     ],
 }
+
+WRONG["05-frozen-env"] = [
+    # the encoder left trainable: PPO's loss could reach it through any tensor that keeps its graph
+    '''def frozen_state_env(env, encoder):
+    dim = encoder(torch.as_tensor(env.observation_space.sample())[None]).shape[1]
+    space = gym.spaces.Box(-np.inf, np.inf, (dim,), np.float32)
+
+    def phi(frame):
+        with torch.no_grad():
+            return encoder(torch.as_tensor(frame)[None])[0].numpy()
+
+    return gym.wrappers.TransformObservation(env, phi, space)
+''',
+    # the pixel space kept: PPO would build a CNN for 24 numbers
+    '''def frozen_state_env(env, encoder):
+    encoder.requires_grad_(False)
+
+    def phi(frame):
+        with torch.no_grad():
+            return encoder(torch.as_tensor(frame)[None])[0].numpy()
+
+    return gym.wrappers.TransformObservation(env, phi, env.observation_space)
+''',
+    # a torch tensor handed to the environment loop instead of a numpy array
+    '''def frozen_state_env(env, encoder):
+    encoder.requires_grad_(False)
+    dim = encoder(torch.as_tensor(env.observation_space.sample())[None]).shape[1]
+    space = gym.spaces.Box(-np.inf, np.inf, (dim,), np.float32)
+
+    def phi(frame):
+        with torch.no_grad():
+            return encoder(torch.as_tensor(frame)[None])[0]
+
+    return gym.wrappers.TransformObservation(env, phi, space)
+''',
+    # only reset transformed: every step still returns the frame
+    '''class _ResetOnly(gym.Wrapper):
+    def __init__(self, env, phi, space):
+        super().__init__(env)
+        self.phi, self.observation_space = phi, space
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        return self.phi(obs), info
+
+
+def frozen_state_env(env, encoder):
+    encoder.requires_grad_(False)
+    dim = encoder(torch.as_tensor(env.observation_space.sample())[None]).shape[1]
+    space = gym.spaces.Box(-np.inf, np.inf, (dim,), np.float32)
+
+    def phi(frame):
+        with torch.no_grad():
+            return encoder(torch.as_tensor(frame)[None])[0].numpy()
+
+    return _ResetOnly(env, phi, space)
+''',
+    # the state of the first frame kept for every step (computed once, at reset)
+    '''class _Stale(gym.Wrapper):
+    def __init__(self, env, phi, space):
+        super().__init__(env)
+        self.phi, self.observation_space, self.state = phi, space, None
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.state = self.phi(obs)
+        return self.state, info
+
+    def step(self, action):
+        _, reward, terminated, truncated, info = self.env.step(action)
+        return self.state, reward, terminated, truncated, info
+
+
+def frozen_state_env(env, encoder):
+    encoder.requires_grad_(False)
+    dim = encoder(torch.as_tensor(env.observation_space.sample())[None]).shape[1]
+    space = gym.spaces.Box(-np.inf, np.inf, (dim,), np.float32)
+
+    def phi(frame):
+        with torch.no_grad():
+            return encoder(torch.as_tensor(frame)[None])[0].numpy()
+
+    return _Stale(env, phi, space)
+''',
+]
