@@ -100,6 +100,9 @@ class SRLModel(nn.Module):
         self.layout, self.state_dim = layout, layout.state_dim
         self.observation_space, self.action_space = observation_space, action_space
         self.mmd_bandwidths = tuple(mmd_bandwidths)
+        #: the domain prior's distance, ``(pulled (B, dim), experts (K, dim), bandwidths) -> scalar``; replace it to
+        #: train with your own estimator (notebook 07)
+        self.domain_distance = mmd2
         self.encoder = make_encoder(observation_space, self.state_dim, mlp_hidden)
         self.decoder = make_decoder(observation_space, self.state_dim, mlp_hidden) if "autoencoder" in layout else None
         width = {name: s.stop - s.start for name, s in layout.slices.items()}
@@ -278,7 +281,7 @@ class SRLModel(nn.Module):
                 pulled = self.forward_model(state[:, part["forward"]], actions)[:, :domain_samples.shape[1]]
                 if mask is not None:
                     pulled = pulled[mask > 0]
-            losses["domain"] = (mmd2(pulled, domain_samples, self.mmd_bandwidths) if len(pulled)
+            losses["domain"] = (self.domain_distance(pulled, domain_samples, self.mmd_bandwidths) if len(pulled)
                                 else domain_samples.new_zeros(()))
         return losses
 

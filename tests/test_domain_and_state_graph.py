@@ -49,6 +49,25 @@ def test_the_domain_prior_pulls_its_slice_towards_the_experts(make_poar, mobile_
     np.testing.assert_allclose(slice_mean, experts.mean(0).numpy(), atol=0.5)
 
 
+def test_the_domain_distance_can_be_replaced(make_poar, mobile_demos):
+    """``SRLModel.domain_distance`` is what the prior calls: a replacement sees the slice and the expert rows."""
+    model = make_poar(layout="autoencoder:0.01:8 domain:1:2")
+    rollout = model.collect_rollout()
+    experts = torch.as_tensor(load_demos(mobile_demos).robot_positions[:64])
+    seen = []
+
+    def spy(pulled, samples, bandwidths):
+        seen.append((pulled.shape, samples.shape, bandwidths))
+        return (pulled.mean(0) - samples.mean(0)).pow(2).sum()
+
+    model.srl.domain_distance = spy
+    _, losses = model.srl.loss_from_sequence(rollout.obs[:, 0], rollout.actions[:, 0], rollout.env_rewards[:, 0],
+                                             domain_samples=experts)
+    states = model.srl.predict_states(rollout.obs[:, 0])[:, 8:10]
+    assert seen == [((len(rollout.obs), 2), (64, 2), model.srl.mmd_bandwidths)]
+    assert np.isclose(losses["domain"].item(), ((states.mean(0) - experts.mean(0).numpy()) ** 2).sum(), atol=1e-5)
+
+
 def test_forward_mode_needs_the_forward_slice(make_poar):
     envs = make_poar().envs
     obs_space, act_space = envs.single_observation_space, envs.single_action_space

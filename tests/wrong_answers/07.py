@@ -83,51 +83,51 @@ def mmd2_embedding(x, y):
     "07-linear-mmd": [
         # the all-pairs unbiased estimate: the same expectation, n^2 kernel values, not the linear-time estimate
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
-    return float(mmd2_by_hand(x, y, sigmas, unbiased=True))
+    return torch.tensor(mmd2_by_hand(x.numpy(), y.numpy(), sigmas, unbiased=True))
 ''',
         # each x compared with the y of its own sample instead of the other one of the pair
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
     x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
-    k = lambda a, b: sum(np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
-    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y1) - k(x2, y2)))
+    k = lambda a, b: sum(torch.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
+    return (k(x1, x2) + k(y1, y2) - k(x1, y1) - k(x2, y2)).mean()
 ''',
         # overlapping pairs (0, 1), (1, 2), (2, 3), ... instead of disjoint ones
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
     x1, x2, y1, y2 = x[:-1], x[1:], y[:-1], y[1:]
-    k = lambda a, b: sum(np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
-    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+    k = lambda a, b: sum(torch.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
+    return (k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)).mean()
 ''',
         # the sum over pairs, without the 2/n
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
     x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
-    k = lambda a, b: sum(np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
-    return float(np.sum(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+    k = lambda a, b: sum(torch.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
+    return (k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)).sum()
 ''',
         # only the first bandwidth's Gaussian, not the sum over sigmas
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
     s = sigmas[0]
     x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
-    k = lambda a, b: np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2))  # noqa: E731
-    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+    k = lambda a, b: torch.exp(-((a - b) ** 2).sum(-1) / (2 * s**2))  # noqa: E731
+    return (k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)).mean()
 ''',
-        # the pairs' kernel values read off the diagonals of section 2's all-pairs kernel matrices: n^2 work
+        # numpy's exp: the right numbers, but the gradient is gone (POAR could not train with it)
+        '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
+    x1, x2, y1, y2 = (part.detach().numpy() for part in (x[0::2], x[1::2], y[0::2], y[1::2]))
+    k = lambda a, b: sum(np.exp(-((a - b) ** 2).sum(-1) / (2 * s**2)) for s in sigmas)  # noqa: E731
+    return torch.tensor(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+''',
+        # the pairs' kernel values read off the diagonals of the library's all-pairs kernel matrices: n^2 work
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
     x1, x2, y1, y2 = x[0::2], x[1::2], y[0::2], y[1::2]
-    k = lambda a, b: np.diagonal(kernel(a, b, sigmas))  # noqa: E731
-    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
-''',
-        # the same by way of the library's gaussian_kernel_matrix
-        '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
-    x1, x2, y1, y2 = (torch.as_tensor(part) for part in (x[0::2], x[1::2], y[0::2], y[1::2]))
-    k = lambda a, b: gaussian_kernel_matrix(a, b, sigmas).diagonal().numpy()  # noqa: E731
-    return float(np.mean(k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)))
+    k = lambda a, b: gaussian_kernel_matrix(a, b, sigmas).diagonal()  # noqa: E731
+    return (k(x1, x2) + k(y1, y2) - k(x1, y2) - k(x2, y1)).mean()
 ''',
         # the shortcut through the library's mmd2: each h from four one-point MMDs, mmd2({a}, {b}) = 2K - 2 k(a, b)
         '''def linear_mmd2(x, y, sigmas=DEFAULT_BANDWIDTHS):
-    one = lambda a, b: mmd2(torch.as_tensor(a[None]), torch.as_tensor(b[None]), sigmas).item()  # noqa: E731
+    one = lambda a, b: mmd2(a[None], b[None], sigmas)  # noqa: E731
     h = [(one(x[i], y[i + 1]) + one(x[i + 1], y[i]) - one(x[i], x[i + 1]) - one(y[i], y[i + 1])) / 2
          for i in range(0, min(len(x), len(y)) - 1, 2)]
-    return float(np.mean(h))
+    return torch.stack(h).mean()
 ''',
     ],
 }
