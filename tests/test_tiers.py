@@ -92,3 +92,21 @@ def test_a_method_the_cost_table_lacks_falls_back_to_the_runs_wall_times():
     runs = [_run(env, paper, seed, 0.5, 0.002) for env in sweep.SWEEP_ENVS for seed in sweep.SWEEP_SEEDS]
     rows = tiers.sweep_rows(runs, "ppo-pixels", [sweep.PAPER_UPDATE], costs={"ppo-gt": {"4x4": 1.0}})
     assert [row.wall_s for row in rows] == pytest.approx([200.0])
+
+
+def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
+    """POAR's own knobs on PPO's tuned update: each setting's regret over tuned pixel PPO's on the same seeds."""
+    monkeypatch.setitem(sweep.TUNED, "ppo-pixels", (10, 8, 1e-3))
+    (poar, grid, label_of, header, describe), (decoupled, lrs, decoupled_label, *_) = tiers.srl_sweeps()
+    assert poar == "poar-split" and decoupled == "decoupled-split"
+    assert label_of(poar, 1.0, "constant") == "poar-split_e10m8_lr0.001_a1_constant"
+    assert {spec.label for spec in sweep.sweep_poar()} == {label_of(poar, *knob) for knob in grid}
+    assert {spec.label for spec in sweep.sweep_decoupled()} == {decoupled_label(decoupled, *lr) for lr in lrs}
+    versus = tiers.versus_label()
+    levels = {versus: 0.4, label_of(poar, *grid[0]): 0.6, label_of(poar, *grid[1]): 0.2}
+    runs = [_run(env, label, seed, level) for env in sweep.SWEEP_ENVS for label, level in levels.items()
+            for seed in sweep.SWEEP_SEEDS]
+    rows = tiers.sweep_rows(runs, poar, grid, label_of=label_of, reference=versus)
+    assert [row.mean_regret for row in rows] == pytest.approx([1.5, 0.5])  # the third setting has no runs
+    table = tiers.sweep_markdown(rows, complete=False, header=header, describe=describe, baseline=grid[0])
+    assert "| 0.001, constant |" in table and "cost / 0.001, original's" in table

@@ -23,8 +23,9 @@ import numpy as np
 from .. import aggregate
 from ..bench.update_cost import cost_of
 from .results import RESULTS, Run, select
-from .sweep import (GT_GRID, after_poar_labels, PAPER_UPDATE, PIXEL_GRID, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE, TUNED,
-                    TUNED_LABELS, TUNED_SEEDS, update_label)
+from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, POAR_KNOBS, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE,
+                    TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, pixel_update, poar_knob, srl_label,
+                    update_label)
 
 REFERENCE = "ppo-pixels"
 
@@ -137,19 +138,22 @@ def load_update_costs(root=None) -> dict | None:
 
 
 def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEEP_ENVS,
-               label_of=update_label, costs: dict | None = None) -> list[SweepRow]:
+               label_of=update_label, costs: dict | None = None, reference: str | None = None) -> list[SweepRow]:
     """Every setting of ``grid`` that has runs on all ``tasks``, each task's regrets normalised by the same
     method's paper setting on the same seeds (the sweep then says how far tuning moves each method from the
-    paper's setting). ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per
-    update there times the updates of a run (measured side by side, so fair between settings), else (a method or
-    shape it has not timed) the mean wall time of the sweep's runs of the same shape."""
-    reference = label_of(method, *PAPER_UPDATE)
+    paper's setting), or by ``reference``'s runs on those seeds (POAR's and decoupled's own knobs: by tuned pixel
+    PPO). ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per update there times
+    the updates of a run (measured side by side, so fair between settings), else (a method or shape it has not
+    timed) the mean wall time of the sweep's runs of the same shape (of the same setting, for knobs that are not
+    an update's shape)."""
+    reference = reference or label_of(method, *PAPER_UPDATE)
+    shape_of = (lambda setting: tuple(setting[:2])) if label_of is update_label else tuple
     # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
     # every setting with the same two, which evens out the load of whatever else ran beside the sweep
     walls_by_shape: dict = {}
     for setting in grid:
         for task in tasks:
-            walls_by_shape.setdefault(tuple(setting[:2]), []).extend(
+            walls_by_shape.setdefault(shape_of(setting), []).extend(
                 run.seconds[-1] for run in _runs(runs, task, label_of(method, *setting), seeds))
     out = []
     for setting in grid:
@@ -162,10 +166,11 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
             per_task[task] = float(np.mean(normalised_regrets(runs, task, label, seeds, reference, seeds)))
             n.append(len(chosen))
         else:
-            if costs is not None and f"{setting[0]}x{setting[1]}" in costs.get(method, {}):
+            if (label_of is update_label and costs is not None
+                    and f"{setting[0]}x{setting[1]}" in costs.get(method, {})):
                 wall = cost_of(costs, method, setting) * -(-SWEEP_STEPS // 1024)  # 8 x 128 steps an update
             else:
-                wall = float(np.mean(walls_by_shape[tuple(setting[:2])]))
+                wall = float(np.mean(walls_by_shape[shape_of(setting)]))
             out.append(SweepRow(label, tuple(setting), per_task, float(np.mean(list(per_task.values()))),
                                 wall, min(n)))
     return out
@@ -181,21 +186,41 @@ def pick(rows: list[SweepRow], tolerance: float = TOLERANCE) -> SweepRow:
     return min(good, key=lambda row: row.wall_s)
 
 
-def sweep_markdown(rows: list[SweepRow], title: str = "", complete: bool = True) -> str:
-    """The sweep as a table, best first; ``complete``: every setting has its runs (only then is one marked picked)."""
+def describe_update(setting) -> str:
+    return f"{setting[0]} x {setting[1]}, {setting[2]:g}"
+
+
+def sweep_markdown(rows: list[SweepRow], title: str = "", complete: bool = True,
+                   header: str = "setting (epochs, minibatches, lr1_0)", describe=describe_update,
+                   baseline=tuple(PAPER_UPDATE)) -> str:
+    """The sweep as a table, best first; ``complete``: every setting has its runs (only then is one marked picked).
+    ``describe``: a setting as text; ``baseline``: the setting whose cost the others are shown relative to."""
     picked = pick(rows) if rows and complete else None
     tasks = list(rows[0].regret) if rows else []
     lines = [f"**{title}**", ""] if title else []
-    paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None)
-    lines += ["| setting (epochs, minibatches, lr1_0) | " + " | ".join(tasks) + " | mean | cost / paper's | seeds |",
+    paper = next((row.wall_s for row in rows if row.setting == tuple(baseline)), None)
+    against = "paper's" if tuple(baseline) == tuple(PAPER_UPDATE) else f"{describe(baseline)}'s"
+    lines += [f"| {header} | " + " | ".join(tasks) + f" | mean | cost / {against} | seeds |",
               "|---|" + "---|" * (len(tasks) + 3)]
     for row in sorted(rows, key=lambda r: r.mean_regret):
         mark = " **(picked)**" if row is picked else ""
         values = " | ".join(f"{row.regret[t]:.3f}" for t in tasks)
         cost = f"{row.wall_s / paper:.2f}" if paper else "-"
-        lines.append(f"| {row.setting[0]} x {row.setting[1]}, {row.setting[2]:g}{mark} | {values} | "
-                     f"{row.mean_regret:.3f} | {cost} | {row.seeds} |")
+        lines.append(f"| {describe(row.setting)}{mark} | {values} | {row.mean_regret:.3f} | {cost} | {row.seeds} |")
     return "\n".join(lines)
+
+
+def srl_sweeps() -> list[tuple]:
+    """POAR's and decoupled's own-knob sweeps on PPO's tuned update, as ``(method, grid, label_of, header,
+    describe)`` for ``sweep_rows`` / ``sweep_markdown`` (none before pixel PPO's update is picked)."""
+    if "ppo-pixels" not in TUNED:
+        return []
+    update = pixel_update()
+    lrs = sorted({update[2], TUNED["ppo-gt"][2]})
+    return [("poar-split", POAR_KNOBS, lambda m, a, s: srl_label(m, update, poar_knob(a, s)), "alpha, lr2 schedule",
+             lambda k: f"{k[0]:g}, {k[1]}"),
+            ("decoupled-split", [(lr,) for lr in lrs], lambda m, lr: srl_label(m, (*update[:2], lr), "rec2"),
+             "PPO phase lr1_0", lambda k: f"{k[0]:g}")]
 
 
 # -- the report (``python -m poar_lite results``) -------------------------------------------------------------------
@@ -225,8 +250,16 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
             parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
                                               f"task / {method}'s at the paper's setting, same seeds{left}",
                                         complete=len(rows) == len(grid)))
-    rows = headline(runs)
     versus = versus_label()
+    for method, grid, label_of, header, describe in srl_sweeps():
+        rows = sweep_rows(runs, method, grid, label_of=label_of, reference=versus)
+        if rows:
+            left = "" if len(rows) == len(grid) else f" (incomplete: {len(rows)} of {len(grid)} settings, no pick yet)"
+            parts.append(sweep_markdown(rows, f"Sweep of {method}'s own knobs on pixel PPO's tuned update, seeds "
+                                              f"{SWEEP_SEEDS}: mean regret per task / tuned pixel PPO's, same "
+                                              f"seeds{left}", complete=len(rows) == len(grid), header=header,
+                                        describe=describe, baseline=grid[0]))
+    rows = headline(runs)
     if rows and any(label == versus for _, label in rows):
         parts.append(tier_markdown(tier_rows(runs, rows, versus, reps=reps),
                                    "Both tiers at equal samples (100k steps), reaching and circling pooled"))
