@@ -34,6 +34,8 @@ GT_GRID = [(e, m, lr) for e in (4, 10) for m in (4, 8, 32) for lr in (2.5e-4, 1e
 #: not cut off by the grid's edge (``sweep_ppo_gt_edge``; if one beats the pick, it joins GT_GRID and the pick moves)
 GT_EDGE = [(e, m, 1e-2) for e in (4, 10) for m in (4, 8, 32)]
 PIXEL_GRID = [PAPER_UPDATE, (4, 4, 1e-3), (4, 16, 2.5e-4), (10, 8, 2.5e-4), (10, 8, 1e-3), (10, 32, 2.5e-4)]
+#: pixel PPO's best setting (10 x 8) sits at the grid's top learning rate too: the same shape at 3e-3 checks the edge
+PIXEL_EDGE = [(10, 8, 3e-3)]
 
 
 def update_label(method: str, n_epochs: int, n_minibatches: int, learning_rate: float) -> str:
@@ -66,6 +68,11 @@ def sweep_ppo_gt_edge(seeds=None) -> list[RunSpec]:
 def sweep_ppo_pixels(seeds=None) -> list[RunSpec]:
     """Pixel PPO: the paper's update, a higher learning rate, and three higher intensities (``PIXEL_GRID``)."""
     return _sweep("sweep_ppo_pixels", "ppo-pixels", PIXEL_GRID, seeds)
+
+
+def sweep_ppo_pixels_edge(seeds=None) -> list[RunSpec]:
+    """Pixel PPO at the picked shape past the grid's top learning rate (``PIXEL_EDGE``)."""
+    return _sweep("sweep_ppo_pixels_edge", "ppo-pixels", PIXEL_EDGE, seeds)
 
 
 def paper_tier(seeds=None) -> list[RunSpec]:
@@ -159,12 +166,13 @@ def after_poar_labels() -> list[str]:
 
 
 SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_ppo_gt_edge,
-                     "sweep_ppo_pixels": sweep_ppo_pixels, "paper_tier": paper_tier, "tuned": tuned,
+                     "sweep_ppo_pixels": sweep_ppo_pixels, "sweep_ppo_pixels_edge": sweep_ppo_pixels_edge,
+                     "paper_tier": paper_tier, "tuned": tuned,
                      "sweep_poar": sweep_poar, "sweep_decoupled": sweep_decoupled, "gt_bound": gt_bound,
                      "after_poar": after_poar}
 
 #: the settings the sweep picked (``tiers.pick`` on the sweep's runs in data/results; a test checks they still are)
-TUNED: dict = {"ppo-gt": (10, 4, 3e-3)}
+TUNED: dict = {"ppo-gt": (10, 4, 3e-3), "ppo-pixels": (10, 8, 1e-3)}
 #: POAR's own knobs in ``sweep_poar``: (alpha, lr2 schedule); the paper's first
 POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
 #: POAR's knobs that its sweep picked (the paper's until it has)
