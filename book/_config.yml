@@ -14,6 +14,8 @@ html:
 sphinx:
   # MathJax from the package, not a CDN: the book reads offline (tests/check_book_offline.py checks every page)
   extra_extensions: ["sphinx-mathjax-offline"]
+  local_extensions:
+    dedupe_scripts: _ext   # each page declares sphinx-thebe's configuration once (book/_ext/dedupe_scripts.py)
   config:
     html_show_copyright: false
     nb_merge_streams: true

@@ -1,8 +1,10 @@
-"""The built book loads no script, stylesheet or font from the network (a course lab, a train): ``make book`` runs this.
+"""The built book loads no script, stylesheet or font from the network (a course lab, a train), and no page declares
+a name twice with ``const`` or ``let`` in its inline scripts (a SyntaxError in the browser): ``make book`` runs this.
 
     python tests/check_book_offline.py book/_build/html
 
-Exits 1, listing each page and address, if any page's <script src>, <link href> or CSS url() is remote.
+Exits 1, listing each page and address, if any page's <script src>, <link href> or CSS url() is remote, or a
+name is declared twice with const or let on one page.
 """
 from __future__ import annotations
 
@@ -25,16 +27,32 @@ def remote_loads(root: Path) -> list[str]:
     return found
 
 
+INLINE = re.compile(r"<script>(.*?)</script>", re.S)
+DECLARED = re.compile(r"\b(?:const|let)\s+(\w+)")
+
+
+def repeated_declarations(root: Path) -> list[str]:
+    """Each page and name that the page's inline scripts declare with const or let more than once."""
+    found = []
+    for page in sorted(root.rglob("*.html")):
+        names = [name for body in INLINE.findall(page.read_text(errors="replace")) for name in DECLARED.findall(body)]
+        found += [f"{page.relative_to(root)}: {name}" for name in sorted(set(names)) if names.count(name) > 1]
+    return found
+
+
 def main(argv: list[str]) -> int:
     root = Path(argv[0] if argv else "book/_build/html")
     if not root.is_dir():
         print(f"{root} is not a built book: run `make book` first", file=sys.stderr)
         return 1
-    found = remote_loads(root)
+    found, repeated = remote_loads(root), repeated_declarations(root)
     for line in found:
         print(f"remote load: {line}", file=sys.stderr)
-    print(f"{root}: {'no page loads anything from the network' if not found else f'{len(found)} remote loads'}")
-    return 1 if found else 0
+    for line in repeated:
+        print(f"declared twice: {line}", file=sys.stderr)
+    print(f"{root}: {'no page loads anything from the network' if not found else f'{len(found)} remote loads'}; "
+          f"{'no name declared twice' if not repeated else f'{len(repeated)} names declared twice'}")
+    return 1 if found or repeated else 0
 
 
 if __name__ == "__main__":
