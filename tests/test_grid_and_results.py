@@ -98,3 +98,19 @@ def test_grid_list_command(capsys):
     assert main(["--list", "--experiment", "alpha"]) == 0
     out = capsys.readouterr().out
     assert "MobileRobot-fixed/poar-split_alpha=0_60k/seed0" in out and "left:" in out
+
+
+def test_grid_list_uses_measured_wall_times(tmp_path, capsys):
+    from poar_lite.experiments.sweep import sweep_ppo_gt
+
+    specs = sweep_ppo_gt()[:2]  # one setting on reaching, seeds 100 and 101
+    grid = Grid(out=tmp_path)
+    assert grid.measured_cost(specs[1]) is None
+    finished = grid.result_dir(specs[0])
+    finished.mkdir(parents=True)
+    (finished / "summary.json").write_text(json.dumps({"steps": specs[0].steps}))
+    (finished / "provenance.json").write_text(json.dumps({"wall_time_s": 600.0}))
+    assert grid.measured_cost(specs[1]) == 600.0
+    assert main(["--list", "--experiment", "sweep_ppo_gt", "--out", str(tmp_path)]) == 0
+    line = next(row for row in capsys.readouterr().out.splitlines() if specs[1].key in row)
+    assert line.startswith("todo") and "~10 min (measured)" in line

@@ -74,6 +74,17 @@ class Grid:
         (target / "provenance.json").write_text(json.dumps(self.provenance(spec, time.perf_counter() - start), indent=2))
         return summary
 
+    def measured_cost(self, spec: RunSpec) -> float | None:
+        """The median wall time of the finished runs beside this one (same folder, other seeds, same steps), in
+        seconds, or None if none has finished: a better guide than ``spec.cost`` once one has."""
+        times = []
+        for provenance in sorted(self.result_dir(spec).parent.glob("seed*/provenance.json")):
+            summary = json.loads((provenance.parent / "summary.json").read_text())
+            if summary.get("steps") == spec.steps:
+                times.append(json.loads(provenance.read_text()).get("wall_time_s"))
+        times = sorted(t for t in times if t)
+        return times[len(times) // 2] if times else None
+
     def provenance(self, spec: RunSpec, wall_time_s: float) -> dict:
         return {"run_command": spec.command(), "grid_command": self.command,
                 "git_commit": _git("rev-parse", "HEAD"), "git_dirty": bool(_git("status", "--porcelain", "--", "poar_lite", "envs")),
@@ -175,10 +186,15 @@ def main(argv=None) -> int:
         specs = [spec for spec in specs if (spec.label or spec.method) in args.label]
     grid = Grid(out=Path(args.out), runs=Path(args.runs), threads=args.threads)
     if args.list:
+        # where runs beside one have finished, their median wall time (measured as the grid ran them, --jobs 2 on
+        # 2 cores) replaces the per-step estimate, which knows nothing of this machine's load
+        costs = {spec: grid.measured_cost(spec) or spec.cost for spec in specs}
         for spec in specs:
-            print(f"{'done' if grid.is_done(spec) else 'todo'}  {spec.key:60s} {spec.steps:>8d} steps  ~{spec.cost / 60:.0f} min")
+            how = "measured" if grid.measured_cost(spec) else "estimated"
+            print(f"{'done' if grid.is_done(spec) else 'todo'}  {spec.key:60s} {spec.steps:>8d} steps  "
+                  f"~{costs[spec] / 60:.0f} min ({how})")
         for what, chosen in (("all of it", specs), ("left", [spec for spec in specs if not grid.is_done(spec)])):
-            total = sum(spec.cost for spec in chosen)
+            total = sum(costs[spec] for spec in chosen)
             print(f"{what}: {len(chosen)} runs, ~{total / 3600:.1f} h of one core, "
                   f"~{total / 3600 / args.jobs:.1f} h with --jobs {args.jobs}")
         return 0
