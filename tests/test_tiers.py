@@ -110,3 +110,22 @@ def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
     assert [row.mean_regret for row in rows] == pytest.approx([1.5, 0.5])  # the third setting has no runs
     table = tiers.sweep_markdown(rows, complete=False, header=header, describe=describe, baseline=grid[0])
     assert "| 0.001, constant |" in table and "cost / 0.001, original's" in table
+
+
+def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
+    """``results``' figures: the update sweeps (cost against regret) and the headline's performance profiles."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    monkeypatch.setattr(sweep, "TUNED_LABELS", ())
+    monkeypatch.setattr(tiers, "after_poar_labels", lambda: [])
+    versus = tiers.versus_label()
+    levels = {sweep.update_label("ppo-pixels", *setting): 0.5 - 0.05 * i for i, setting in enumerate(sweep.PIXEL_GRID)}
+    runs = [_run(env, label, seed, level) for env in sweep.SWEEP_ENVS for label, level in levels.items()
+            for seed in sweep.SWEEP_SEEDS]
+    runs += [_run(env, label, seed, level + 0.01 * seed) for env in sweep.SWEEP_ENVS
+             for label, level in (("ppo-pixels", 0.5), (versus, 0.3)) for seed in sweep.TUNED_SEEDS]
+    text = tiers.report(runs, figures=tmp_path, reps=50, root=tmp_path)
+    assert (tmp_path / "tiers_profile.png").stat().st_size > 1000
+    assert (tmp_path / "tiers_sweep.png").stat().st_size > 1000
+    assert "Both tiers at equal samples" in text and f"| tuned | {versus} | 10, 10 |" in text

@@ -223,6 +223,32 @@ def srl_sweeps() -> list[tuple]:
              "PPO phase lr1_0", lambda k: f"{k[0]:g}")]
 
 
+def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
+    """One sweep on ``ax``: a column per update shape (epochs x minibatches, cheapest first, its cost per update
+    relative to the paper's under it), a marker per learning rate at the shape's mean normalised regret; the pick
+    circled (only if ``complete``)."""
+    from .palette import color_of
+
+    paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None) or 1.0
+    cost = {}
+    for row in rows:
+        cost.setdefault(tuple(row.setting[:2]), row.wall_s / paper)
+    shapes = sorted(cost, key=lambda shape: (cost[shape], shape))
+    picked = pick(rows) if rows and complete else None
+    for lr, marker in zip(sorted({row.setting[2] for row in rows}), "os^vD"):
+        chosen = sorted((row for row in rows if row.setting[2] == lr), key=lambda r: shapes.index(r.setting[:2]))
+        ax.plot([shapes.index(r.setting[:2]) for r in chosen], [r.mean_regret for r in chosen], marker=marker,
+                color=color_of(method), lw=0.8, ms=5, label=f"lr {lr:g}")
+    if picked is not None:
+        ax.scatter(shapes.index(picked.setting[:2]), picked.mean_regret, s=150, facecolors="none",
+                   edgecolors="black", zorder=4, label="picked")
+    ax.set_xticks(range(len(shapes)), [f"{e}x{m}\n{cost[(e, m)]:.2f}x" for e, m in shapes], fontsize=7)
+    ax.set_xlabel("update: epochs x minibatches (cost / the paper's 4 x 4)")
+    ax.set_ylabel("mean regret / paper setting's")
+    ax.set_title(f"{method}: {len(rows)} settings, seeds {SWEEP_SEEDS[0]}-{SWEEP_SEEDS[-1]}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
+
 # -- the report (``python -m poar_lite results``) -------------------------------------------------------------------
 def headline(runs: list[Run]) -> list[tuple[str, str]]:
     """The headline rows that have runs: ``(tier, label)``, the paper's tier first."""
@@ -243,8 +269,9 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
     the performance-profile figure; returns the Markdown. ``root``: the results folder (for the update costs)."""
     parts = []
     costs = load_update_costs(root)
-    for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID)):
-        rows = sweep_rows(runs, method, grid, costs=costs)
+    update_sweeps = [(method, grid, sweep_rows(runs, method, grid, costs=costs))
+                     for method, grid in (("ppo-gt", GT_GRID), ("ppo-pixels", PIXEL_GRID))]
+    for method, grid, rows in update_sweeps:
         if rows:
             left = "" if len(rows) == len(grid) else f" (incomplete: {len(rows)} of {len(grid)} settings, no pick yet)"
             parts.append(sweep_markdown(rows, f"Sweep of {method}'s update, seeds {SWEEP_SEEDS}: mean regret per "
@@ -270,31 +297,53 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
                                    f"Both tiers at equal wall-clock ({when})"))
         if figures is not None:
             parts.append(f"figure: {profile_figure(runs, rows, figures)}")
+    if figures is not None and any(rows for _, _, rows in update_sweeps):
+        parts.append(f"figure: {sweep_figure(update_sweeps, figures)}")
     return "\n\n".join(parts)
 
 
-def profile_figure(runs: list[Run], rows: list[tuple[str, str]], folder) -> str:
-    """Performance profiles (fraction of runs with normalised regret <= tau) with 95% bands, one line per row."""
-    import matplotlib.pyplot as plt
-    from pathlib import Path
-
+def plot_profiles(ax, runs: list[Run], rows: list[tuple[str, str]], reps: int = 500):
+    """Performance profiles (fraction of runs with normalised regret <= tau) with 95% bands on ``ax``, one line per
+    ``(tier, label)`` row: solid for the tuned tier, dashed for the paper's, in the method's colour."""
     from .palette import color_of
 
     taus = np.linspace(0, 2, 81)
-    fig, ax = plt.subplots(figsize=(6, 3.8))
     for tier, label in rows:
         chosen = scores(runs, label)
-        low, high = aggregate.profile_ci(chosen, taus, reps=500)
+        low, high = aggregate.profile_ci(chosen, taus, reps=reps)
         color = color_of(label)
         ax.plot(taus, aggregate.performance_profile(chosen, taus), color=color,
                 ls="-" if tier == "tuned" else "--", label=f"{label} ({tier})")
         ax.fill_between(taus, low, high, color=color, alpha=0.15, linewidth=0)
     ax.set_xlabel("normalised policy regret tau (1 = paper-setting pixel PPO)")
     ax.set_ylabel("fraction of runs with regret <= tau")
-    ax.set_title("Performance profiles, reaching and circling, 10 seeds", fontsize=10)
     ax.legend(fontsize=7, loc="lower right")
+    return ax
+
+
+def profile_figure(runs: list[Run], rows: list[tuple[str, str]], folder) -> str:
+    """``plot_profiles`` saved as ``folder/tiers_profile.png``; returns the path."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    plot_profiles(ax, runs, rows)
+    ax.set_title("Performance profiles, reaching and circling", fontsize=10)
     fig.tight_layout()
     path = Path(folder) / "tiers_profile.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return str(path)
+
+
+def sweep_figure(update_sweeps, folder) -> str:
+    """``plot_sweep`` for each ``(method, grid, rows)`` side by side, saved as ``folder/tiers_sweep.png``."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(update_sweeps), figsize=(5 * len(update_sweeps), 3.6), squeeze=False)
+    for ax, (method, grid, rows) in zip(axes[0], update_sweeps):
+        plot_sweep(ax, rows, method, complete=len(rows) == len(grid))
+    fig.tight_layout()
+    path = Path(folder) / "tiers_sweep.png"
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return str(path)
