@@ -17,6 +17,18 @@ def _run(env, label, seed, level, seconds_per_step=0.001):
                seconds=STEPS * seconds_per_step)
 
 
+def test_the_paper_tier_trains_the_reference_on_the_reported_seeds():
+    """Both tiers are normalised by the paper tier's pixel PPO, the paper's update on seeds 0-9 in the sweep's
+    folder for it, apart from Table 1's runs (``ppo-pixels``, seeds 0-2), which stay as they are."""
+    specs = sweep.paper_tier()
+    assert {spec.label for spec in specs} == {tiers.REFERENCE, sweep.update_label("ppo-gt", *sweep.PAPER_UPDATE)}
+    assert {spec.seed for spec in specs} == set(sweep.TUNED_SEEDS) and len(specs) == 40
+    defaults = method_config("ppo-pixels")
+    config = method_config("ppo-pixels", **specs[0].overrides)
+    assert (config.n_epochs, config.n_minibatches, config.learning_rate) == (
+        defaults.n_epochs, defaults.n_minibatches, defaults.learning_rate) == sweep.PAPER_UPDATE
+
+
 def test_sweeps_hold_only_held_out_seeds_and_valid_configs():
     specs = sweep.sweep_ppo_gt() + sweep.sweep_ppo_pixels()
     assert {spec.seed for spec in specs} == set(sweep.SWEEP_SEEDS)
@@ -53,17 +65,17 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     runs = []
     for env in sweep.SWEEP_ENVS:
         for seed in sweep.TUNED_SEEDS:
-            runs.append(_run(env, "ppo-pixels", seed, 0.5 + 0.01 * seed))
+            runs.append(_run(env, tiers.REFERENCE, seed, 0.5 + 0.01 * seed))
             runs.append(_run(env, "tuned", seed, 0.2 + 0.01 * seed, seconds_per_step=0.002))
             runs.append(_run(env, "same", seed, 0.2 + 0.01 * seed, seconds_per_step=0.002))
         runs.append(_run(env, "tuned", 100, 9.0))  # a sweep seed: not in the headline
-    rows = {r.label: r for r in tiers.tier_rows(runs, [("paper", "ppo-pixels"), ("tuned", "tuned"),
+    rows = {r.label: r for r in tiers.tier_rows(runs, [("paper", tiers.REFERENCE), ("tuned", "tuned"),
                                                         ("tuned", "same")], versus="tuned", reps=200)}
     assert rows["tuned"].seeds == {env: 10 for env in sweep.SWEEP_ENVS}
     assert rows["tuned"].iqm == pytest.approx(np.mean(0.2 + 0.01 * np.arange(3, 7)) / np.mean(0.5 + 0.01 * np.arange(10)))
-    assert rows["ppo-pixels"].p_better == 0.0 and rows["ppo-pixels"].told_apart
+    assert rows[tiers.REFERENCE].p_better == 0.0 and rows[tiers.REFERENCE].told_apart
     assert rows["same"].p_better == pytest.approx(0.5) and not rows["same"].told_apart
-    budget = {env: tiers.wall_clock_budget(runs, env, ["ppo-pixels", "tuned"]) for env in sweep.SWEEP_ENVS}
+    budget = {env: tiers.wall_clock_budget(runs, env, [tiers.REFERENCE, "tuned"]) for env in sweep.SWEEP_ENVS}
     assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper run's full length
     timed = {r.label: r for r in tiers.tier_rows(runs, [("tuned", "tuned")], versus="tuned", seconds=budget, reps=50)}
     # in 100 s the costlier run sees only its first 50k steps, where its gap is widest: its mean gap over that
@@ -124,8 +136,13 @@ def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
     runs = [_run(env, label, seed, level) for env in sweep.SWEEP_ENVS for label, level in levels.items()
             for seed in sweep.SWEEP_SEEDS]
     runs += [_run(env, label, seed, level + 0.01 * seed) for env in sweep.SWEEP_ENVS
-             for label, level in (("ppo-pixels", 0.5), (versus, 0.3)) for seed in sweep.TUNED_SEEDS]
+             for label, level in ((tiers.REFERENCE, 0.5), (versus, 0.3)) for seed in sweep.TUNED_SEEDS]
     text = tiers.report(runs, figures=tmp_path, reps=50, root=tmp_path)
     assert (tmp_path / "tiers_profile.png").stat().st_size > 1000
     assert (tmp_path / "tiers_sweep.png").stat().st_size > 1000
     assert "Both tiers at equal samples" in text and f"| tuned | {versus} | 10, 10 |" in text
+    # task by task: tuned pixel PPO's own P(better) is one half; the paper's pixel PPO (0.5 + 0.01 seed against
+    # 0.3 + 0.01 seed) loses every pairing, and its IQM over its own mean is 1 (seeds 3-6 of 0-9, symmetric)
+    by_task = tiers.task_markdown(runs, [("paper", tiers.REFERENCE), ("tuned", versus)], versus, reps=50)
+    cell = "10, 1.000 [0.9"
+    assert by_task.count(cell) == 2 and ", 0.00 [0.00, 0.00]" in by_task and ", 0.50 [" in by_task

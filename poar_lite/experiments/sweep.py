@@ -76,9 +76,11 @@ def sweep_ppo_pixels_edge(seeds=None) -> list[RunSpec]:
 
 
 def paper_tier(seeds=None) -> list[RunSpec]:
-    """The headline's paper-setting rows on ``TUNED_SEEDS``: pixel and ground-truth PPO as Table 1 runs them (the
-    same runs: seeds 0-2 are Table 1's)."""
-    return [RunSpec(env, method, seed, SWEEP_STEPS, experiment="paper_tier") for method in ("ppo-pixels", "ppo-gt")
+    """The headline's paper-setting rows on ``TUNED_SEEDS``: pixel and ground-truth PPO at the paper's update, in
+    the sweep's folder for that update (``ppo-pixels_e4m4_lr0.00025``). Table 1's own runs (``ppo-pixels``,
+    ``ppo-gt``, seeds 0-2) stay as they are; these train the same settings again beside the tuned rows, under the
+    grid's load, so that their wall-clock times compare."""
+    return [_update_spec("paper_tier", env, method, seed, PAPER_UPDATE) for method in ("ppo-pixels", "ppo-gt")
             for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
 
 

@@ -1,7 +1,8 @@
 """The two tiers of results side by side: the paper's settings, and each method tuned by the sweep (``sweep.py``).
 
-Every regret here is normalised per task by the mean regret of the paper-tier pixel PPO (``ppo-pixels``) over
-the same budget, as in every other table of the course. The headline rows read only ``TUNED_SEEDS``: the sweep's
+Every regret here is normalised per task by the mean regret of the paper tier's pixel PPO over the same budget
+(``ppo-pixels_e4m4_lr0.00025``: the paper's update, trained on seeds 0-9 by the ``paper_tier`` experiment), as
+every other table of the course is by Table 1's pixel PPO. The headline rows read only ``TUNED_SEEDS``: the sweep's
 seeds picked the settings and are never reported. Aggregates are ``poar_lite.aggregate``'s: the interquartile
 mean with a 95% stratified bootstrap interval, and the probability that a run of the row has lower regret than a
 run of tuned pixel PPO on the same task, with its interval.
@@ -27,7 +28,8 @@ from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, POAR_KNOBS, SWEEP_ENVS, S
                     TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, pixel_update, poar_knob, srl_label,
                     update_label)
 
-REFERENCE = "ppo-pixels"
+#: every regret of both tiers is over paper-setting pixel PPO's, the paper tier's runs on ``TUNED_SEEDS``
+REFERENCE = update_label("ppo-pixels", *PAPER_UPDATE)
 
 
 def _runs(runs: list[Run], env: str, label: str, seeds) -> list[Run]:
@@ -114,6 +116,27 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
         seeds = ", ".join(str(n) for n in r.seeds.values())
         lines.append(f"| {r.tier} | {r.label} | {seeds} | {r.iqm:.3f} [{r.iqm_ci[0]:.3f}, {r.iqm_ci[1]:.3f}] | "
                      f"{r.p_better:.2f} [{r.p_ci[0]:.2f}, {r.p_ci[1]:.2f}] |")
+    return "\n".join(lines)
+
+
+def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, title: str = "", seconds=None,
+                  tasks=SWEEP_ENVS, reps: int = 2000) -> str:
+    """``tier_rows`` task by task, in one table: per task, the IQM regret [95% CI] and P(better than ``versus``)
+    [95% CI], with the seeds behind them."""
+    per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), reps=reps,
+                                                     seconds={task: seconds[task]} if seconds else None)}
+                for task in tasks}
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| tier | method | " + " | ".join(f"{task}: seeds, IQM [95% CI], P(better) [95% CI]" for task in tasks)
+              + " |", "|---|---|" + "---|" * len(tasks)]
+    for tier, label in rows:
+        cells = []
+        for task in tasks:
+            r = per_task[task].get(label)
+            cells.append("-" if r is None else f"{r.seeds[task]}, {r.iqm:.3f} [{r.iqm_ci[0]:.3f}, {r.iqm_ci[1]:.3f}], "
+                                               f"{r.p_better:.2f} [{r.p_ci[0]:.2f}, {r.p_ci[1]:.2f}]")
+        if any(cell != "-" for cell in cells):
+            lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -252,7 +275,7 @@ def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
 # -- the report (``python -m poar_lite results``) -------------------------------------------------------------------
 def headline(runs: list[Run]) -> list[tuple[str, str]]:
     """The headline rows that have runs: ``(tier, label)``, the paper's tier first."""
-    rows = [("paper", "ppo-pixels"), ("paper", "ppo-gt")]
+    rows = [("paper", update_label(method, *PAPER_UPDATE)) for method in ("ppo-pixels", "ppo-gt")]
     rows += [("tuned", update_label(method, *setting)) for method, setting in TUNED.items()]
     rows += [("tuned", label) for label in (*TUNED_LABELS, *after_poar_labels())]
     present = {(run.env, run.label) for run in runs if run.seed in TUNED_SEEDS}
@@ -290,6 +313,7 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
     if rows and any(label == versus for _, label in rows):
         parts.append(tier_markdown(tier_rows(runs, rows, versus, reps=reps),
                                    "Both tiers at equal samples (100k steps), reaching and circling pooled"))
+        parts.append(task_markdown(runs, rows, versus, "Both tiers at equal samples, task by task", reps=reps))
         labels = [label for _, label in rows]
         seconds = {task: wall_clock_budget(runs, task, labels) for task in SWEEP_ENVS}
         when = ", ".join(f"{task} {value:.0f} s" for task, value in seconds.items())
