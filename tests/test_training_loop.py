@@ -254,3 +254,10 @@ def test_learn_again_after_an_interruption_goes_on_from_the_last_complete_update
         without_folder.learn(steps)
     with pytest.raises(RuntimeError, match="interrupted half-way"):
         without_folder.learn(steps)
+
+
+def test_a_run_stopped_by_its_callback_ends_its_progress_bar_where_it_stopped(env_id, small, capsys):
+    """Not frozen part-way with an ETA: the bar's total becomes the steps run, and it says why it ended."""
+    PPO(env_id, PPOConfig(**small)).learn(5 * 32, callback=lambda m: m.update < 2, progress_bar=True)
+    last = capsys.readouterr().err.replace("\r", "\n").strip().splitlines()[-1]
+    assert "(stopped by the callback)" in last and "100%" in last and "64/64" in last

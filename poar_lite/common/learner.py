@@ -168,6 +168,9 @@ class Learner:
                         self.write_checkpoint(self.snapshot())
                     raise
                 if stop:
+                    if bar is not None:  # the bar ends where the run did, not frozen part-way with an ETA
+                        bar.total = bar.n
+                        bar.set_description(f"{self.algorithm} {self.env_id} (stopped by the callback)")
                     break
         finally:
             if bar is not None:
