@@ -273,13 +273,24 @@ def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
     return ax
 
 # -- the report (``python -m poar_lite results``) -------------------------------------------------------------------
+#: the paper tier's SRL rows that the course's conclusions name (Table 1's runs, 3 seeds: seeds 0-2 of the
+#: reported ones), set against tuned pixel PPO as they stand
+PAPER_SRL_LABELS = ("poar-split", "poar-split_srl=constant", "decoupled-split", "decoupled-combined")
+
+
 def headline(runs: list[Run]) -> list[tuple[str, str]]:
     """The headline rows that have runs: ``(tier, label)``, the paper's tier first."""
     rows = [("paper", update_label(method, *PAPER_UPDATE)) for method in ("ppo-pixels", "ppo-gt")]
+    rows += [("paper", label) for label in PAPER_SRL_LABELS]
     rows += [("tuned", update_label(method, *setting)) for method, setting in TUNED.items()]
     rows += [("tuned", label) for label in (*TUNED_LABELS, *after_poar_labels())]
     present = {(run.env, run.label) for run in runs if run.seed in TUNED_SEEDS}
     return [(tier, label) for tier, label in rows if any((task, label) in present for task in SWEEP_ENVS)]
+
+
+def timed_rows(rows: list[tuple[str, str]]) -> list[tuple[str, str]]:
+    """The headline rows whose wall times compare: all but Table 1's runs, timed long ago under another load."""
+    return [(tier, label) for tier, label in rows if label not in PAPER_SRL_LABELS]
 
 
 def versus_label() -> str | None:
@@ -314,10 +325,10 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
         parts.append(tier_markdown(tier_rows(runs, rows, versus, reps=reps),
                                    "Both tiers at equal samples (100k steps), reaching and circling pooled"))
         parts.append(task_markdown(runs, rows, versus, "Both tiers at equal samples, task by task", reps=reps))
-        labels = [label for _, label in rows]
-        seconds = {task: wall_clock_budget(runs, task, labels) for task in SWEEP_ENVS}
+        timed = timed_rows(rows)
+        seconds = {task: wall_clock_budget(runs, task, [label for _, label in timed]) for task in SWEEP_ENVS}
         when = ", ".join(f"{task} {value:.0f} s" for task, value in seconds.items())
-        parts.append(tier_markdown(tier_rows(runs, rows, versus, seconds=seconds, reps=reps),
+        parts.append(tier_markdown(tier_rows(runs, timed, versus, seconds=seconds, reps=reps),
                                    f"Both tiers at equal wall-clock ({when})"))
         if figures is not None:
             parts.append(f"figure: {profile_figure(runs, rows, figures)}")
