@@ -76,7 +76,13 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     assert rows[tiers.REFERENCE].p_better == 0.0 and rows[tiers.REFERENCE].told_apart
     assert rows["same"].p_better == pytest.approx(0.5) and not rows["same"].told_apart
     budget = {env: tiers.wall_clock_budget(runs, env, [tiers.REFERENCE, "tuned"]) for env in sweep.SWEEP_ENVS}
-    assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper run's full length
+    assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper runs' full length
+    runs.append(_run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005))  # one quicker seed
+    assert tiers.wall_clock_budget(runs, sweep.SWEEP_ENVS[0], [tiers.REFERENCE]) == pytest.approx(50.0)
+    runs.pop()
+    assert tiers.timed_rows([("paper", tiers.REFERENCE), ("paper", "ppo-gt_e4m4_lr0.00025"),
+                             ("paper", "poar-split"), ("tuned", "tuned")]) == [("paper", tiers.REFERENCE),
+                                                                              ("tuned", "tuned")]
     timed = {r.label: r for r in tiers.tier_rows(runs, [("tuned", "tuned")], versus="tuned", seconds=budget, reps=50)}
     # in 100 s the costlier run sees only its first 50k steps, where its gap is widest: its mean gap over that
     # time is 3/4 of its first level against the reference's 1/2 over its whole run, so 1.5 times the ratio

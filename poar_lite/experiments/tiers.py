@@ -57,10 +57,12 @@ def scores(runs: list[Run], label: str, tasks=SWEEP_ENVS, **kwargs) -> dict[str,
 
 
 def wall_clock_budget(runs: list[Run], env: str, labels, seeds=TUNED_SEEDS) -> float:
-    """The shortest median wall time (seconds) among ``labels`` on ``env``: every one of them has data up to it."""
-    medians = [np.median([run.seconds[-1] for run in _runs(runs, env, label, seeds)]) for label in labels
-               if _runs(runs, env, label, seeds)]
-    return float(min(medians))
+    """The shortest wall time (seconds) of any run of ``labels`` on ``env``: every run has data up to it, so none
+    is scored over less time than the others (a run that ended early would integrate its gap over less)."""
+    ends = [run.seconds[-1] for label in labels for run in _runs(runs, env, label, seeds)]
+    if not ends:
+        raise ValueError(f"no runs of {list(labels)} on {env} to take a wall-clock budget from")
+    return float(min(ends))
 
 
 @dataclass
@@ -289,8 +291,10 @@ def headline(runs: list[Run]) -> list[tuple[str, str]]:
 
 
 def timed_rows(rows: list[tuple[str, str]]) -> list[tuple[str, str]]:
-    """The headline rows whose wall times compare: all but Table 1's runs, timed long ago under another load."""
-    return [(tier, label) for tier, label in rows if label not in PAPER_SRL_LABELS]
+    """The headline rows whose wall times answer the question at equal wall-clock: the pixel methods, but not
+    Table 1's runs (timed long ago under another load). Ground truth renders no frames: its runs end in a fraction
+    of a pixel run's time, and a budget cut to its length would score the pixel methods on their first steps."""
+    return [(tier, label) for tier, label in rows if label not in PAPER_SRL_LABELS and not label.startswith("ppo-gt")]
 
 
 def versus_label() -> str | None:
