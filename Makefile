@@ -47,6 +47,7 @@ book: $(VENV)/.installed-test  ## the website, from the stored notebook outputs 
 	rm -rf book/_build
 	$(BIN)/jupyter-book build book --warningiserror --nitpick --keep-going
 	$(BIN)/python tests/check_book_offline.py book/_build/html
+	$(BIN)/python tests/check_book_js.py book/_build/html
 	@echo "open book/_build/html/index.html"
 
 lab: $(VENV)/.installed-test
