@@ -1,5 +1,9 @@
 """``train --compare``: a run set beside the stored runs of the same setting and of pixel PPO."""
+import json
+import re
 import shutil
+
+import numpy as np
 
 from poar_lite.experiments.compare import comparison
 from poar_lite.experiments.results import RESULTS
@@ -14,6 +18,31 @@ def test_a_run_is_compared_with_its_setting_and_pixel_ppo(tmp_path):
     assert lines[1].lstrip().startswith("this run (poar-split, seed 0)") and "0.80" in lines[1]
     assert "poar-split_srl=constant, the same setting (3 seeds)" in lines[2] and "0.75 +- 0.06" in lines[2]
     assert lines[3].lstrip().startswith("ppo-pixels (3 seeds)") and "1.00 +- 0.11" in lines[3]
+
+
+def test_a_run_is_set_beside_both_tiers_with_intervals(tmp_path):
+    """On the tuned tier's tasks the run's regret is also given over paper-update pixel PPO's on seeds 0-9, beside
+    that row's and tuned ground truth's interquartile means and intervals."""
+    from poar_lite.experiments.results import load_runs, select
+    from poar_lite.experiments.tiers import REFERENCE
+
+    stored = RESULTS / "MobileRobot-fixed" / "poar-split_srl=constant" / "seed0"
+    shutil.copytree(stored, tmp_path / "run")
+    lines = comparison(tmp_path / "run").splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("Beside notebook 09's two tiers"))
+    paper = [r.regret(100_000) for r in select(load_runs(), "MobileRobot-fixed", REFERENCE) if r.seed < 10]
+    own = json.loads((stored / "summary.json").read_text())["policy_regret"]
+    assert lines[start + 1].split()[-1] == f"{own / np.mean(paper):.3f}"
+    paper_row = next(line for line in lines[start:] if "the paper's update (10 seeds)" in line)
+    iqm, low, high = (float(x) for x in re.findall(r"\d+\.\d+", paper_row)[-3:])
+    assert low <= iqm <= high
+    assert any("ground-truth PPO, tuned (10 x 4, 0.003)" in line for line in lines[start:])
+
+
+def test_no_tier_block_away_from_the_tuned_tier(tmp_path):
+    stored = RESULTS / "MobileRobot" / "poar-split_srl=constant" / "seed0"  # the random target, 300k steps
+    shutil.copytree(stored, tmp_path / "run")
+    assert "two tiers" not in comparison(tmp_path / "run")
 
 
 def test_the_original_schedule_matches_under_either_spelling(tmp_path):

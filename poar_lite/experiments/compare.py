@@ -3,6 +3,8 @@
 The stored runs compared are those on the same environment (the same env id and arguments) and budget: pixel PPO
 (the reference the paper normalises policy regret by) and the stored runs whose config is this run's but for the
 seed. Regret is normalised by the stored pixel PPO runs' mean regret, as in ``python -m poar_lite results``.
+On the tuned tier's tasks and budget (notebook 09) a second block sets the run beside pixel PPO at the paper's
+update and both PPOs tuned, seeds 0-9: the interquartile mean of their regret with its 95% bootstrap interval.
 """
 from __future__ import annotations
 
@@ -13,11 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import aggregate
 from ..common.checkpoints import plain
 from ..schedules import SCHEDULE_ALIASES
 from .methods import METHODS, method_config
 from .results import RESULTS, load_runs, select
 from .spec import ENVS
+from .sweep import SWEEP_ENVS, SWEEP_STEPS, TUNED, TUNED_SEEDS, update_label
+from .tiers import REFERENCE, describe_update, normalised_regrets
 
 #: config fields that say how a run was carried out, not what it is
 NOT_COMPARED = ("seed", "checkpoint_every", "device")
@@ -81,4 +86,26 @@ def comparison(run_dir: str | Path, root: str | Path = RESULTS) -> str:
                      [r.summary["eval_return_mean"] for r in reference]))
     if math.isnan(own):
         lines.append("  (this run's curve has fewer than two points: no regret)")
+    if env in SWEEP_ENVS and budget == SWEEP_STEPS:
+        lines += tier_lines(runs, env, own)
     return "\n".join(lines)
+
+
+def tier_lines(runs, env: str, own: float) -> list[str]:
+    """This run's regret beside the headline PPO rows of both tiers on ``env`` (seeds 0-9), each normalised by the
+    mean regret of pixel PPO at the paper's update on those seeds; no lines where those runs are not stored."""
+    paper = [r.regret(SWEEP_STEPS) for r in select(runs, env, REFERENCE) if r.seed in TUNED_SEEDS]
+    if not paper:
+        return []
+    rows = [("pixel PPO, the paper's update", REFERENCE)]
+    rows += [(f"{name}, tuned ({describe_update(TUNED[method])})", update_label(method, *TUNED[method]))
+             for method, name in (("ppo-pixels", "pixel PPO"), ("ppo-gt", "ground-truth PPO")) if method in TUNED]
+    lines = ["Beside notebook 09's two tiers (regret / paper-update pixel PPO's, seeds 0-9; IQM [95% CI]):",
+             f"  {'this run':52s} {own / float(np.mean(paper)):6.3f}"]
+    for name, label in rows:
+        values = normalised_regrets(runs, env, label)
+        if len(values):
+            low, high = aggregate.stratified_bootstrap_ci({env: values})
+            lines.append(f"  {name + f' ({len(values)} seeds)':52s} {aggregate.iqm({env: values}):6.3f} "
+                         f"[{low:.3f}, {high:.3f}]")
+    return lines
