@@ -77,9 +77,13 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     assert rows["same"].p_better == pytest.approx(0.5) and not rows["same"].told_apart
     budget = {env: tiers.wall_clock_budget(runs, env, [tiers.REFERENCE, "tuned"]) for env in sweep.SWEEP_ENVS}
     assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper runs' full length
-    runs.append(_run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005))  # one quicker seed
-    assert tiers.wall_clock_budget(runs, sweep.SWEEP_ENVS[0], [tiers.REFERENCE]) == pytest.approx(50.0)
-    runs.pop()
+    quick = _run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005)  # ends at 50 s
+    # over 100 s it is charged its last gap (its curve ends at the expert: 0) for the 50 s after its end
+    assert quick.regret_in_time(100.0) == pytest.approx(quick.regret_in_time(50.0), rel=1e-9)
+    assert quick.regret_in_time(50.0) == pytest.approx(0.5 * 50 / 2, rel=0.02)
+    slow = _run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005)
+    slow.returns[-1] = 0.5  # ends with a gap of 0.5: charged 0.5 x 50 s more
+    assert slow.regret_in_time(100.0) - slow.regret_in_time(50.0) == pytest.approx(25.0)
     assert tiers.timed_rows([("paper", tiers.REFERENCE), ("paper", "ppo-gt_e4m4_lr0.00025"),
                              ("paper", "poar-split"), ("tuned", "tuned")]) == [("paper", tiers.REFERENCE),
                                                                               ("tuned", "tuned")]

@@ -55,8 +55,13 @@ class Run:
 
     def regret_in_time(self, seconds: float) -> float:
         """Policy regret over the first ``seconds`` of wall-clock training, integrated over seconds instead of
-        steps: a method whose updates cost more sees fewer steps in the same time."""
-        return curve_regret(self.seconds, self.returns, self.summary["expert_return"], seconds)
+        steps: a method whose updates cost more sees fewer steps in the same time. A run that ended sooner is
+        charged its last logged return's gap for the time left, as if its final policy had gone on collecting, so
+        that it is not scored over less time than the others."""
+        times, returns = learning_curve(self.seconds, self.returns)
+        if len(times) and times[-1] < seconds:
+            times, returns = np.append(times, seconds), np.append(returns, returns[-1])
+        return curve_regret(times, returns, self.summary["expert_return"], seconds)
 
 
 def load_runs(root: str | Path = RESULTS) -> list[Run]:

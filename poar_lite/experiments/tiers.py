@@ -57,12 +57,14 @@ def scores(runs: list[Run], label: str, tasks=SWEEP_ENVS, **kwargs) -> dict[str,
 
 
 def wall_clock_budget(runs: list[Run], env: str, labels, seeds=TUNED_SEEDS) -> float:
-    """The shortest wall time (seconds) of any run of ``labels`` on ``env``: every run has data up to it, so none
-    is scored over less time than the others (a run that ended early would integrate its gap over less)."""
-    ends = [run.seconds[-1] for label in labels for run in _runs(runs, env, label, seeds)]
-    if not ends:
+    """The shortest median wall time (seconds) among ``labels`` on ``env``: the cheapest method's typical run
+    length (a median, as the grid's load varies from run to run; ``Run.regret_in_time`` charges a run that ended
+    sooner its final gap for the time left)."""
+    medians = [np.median([run.seconds[-1] for run in _runs(runs, env, label, seeds)]) for label in labels
+               if _runs(runs, env, label, seeds)]
+    if not medians:
         raise ValueError(f"no runs of {list(labels)} on {env} to take a wall-clock budget from")
-    return float(min(ends))
+    return float(min(medians))
 
 
 @dataclass
@@ -80,8 +82,9 @@ class TierRow:
 
     @property
     def told_apart(self) -> bool:
-        """Whether the interval of P(better) excludes 0.5, the only case in which the course says one is faster."""
-        return not self.p_ci[0] <= 0.5 <= self.p_ci[1]
+        """Whether the interval of P(better) excludes 0.5, the only case in which the course says one is faster
+        (False where there is no interval: no runs of the peer)."""
+        return not math.isnan(self.p_ci[0]) and not self.p_ci[0] <= 0.5 <= self.p_ci[1]
 
 
 def tier_rows(runs: list[Run], rows: list[tuple[str, str]], versus: str, tasks=SWEEP_ENVS, seconds=None,
