@@ -15,3 +15,9 @@ def test_a_notebook_is_timed_and_its_slowest_cell_named(tmp_path, capsys):
     table = out.read_text()
     assert "| 00_tiny.ipynb |" in table and "cell 2," in table and "--threads 1" in table
     assert nbformat.read(path, as_version=4).cells[2].outputs == []  # nothing written back
+
+
+def test_the_table_says_how_busy_the_machine_was():
+    rows = [{"notebook": "00_tiny.ipynb", "seconds": 2.0, "slowest_cell": (1, 1.5)}]
+    assert "load average 2.3 when it began (other jobs were running)" in notebooks.markdown(rows, 1, load=2.3)
+    assert "other jobs" not in notebooks.markdown(rows, 1, load=0.1)

@@ -36,10 +36,13 @@ def time_notebook(path: Path, timeout: int = 1800) -> dict:
     return {"notebook": path.name, "seconds": time.perf_counter() - start, "slowest_cell": slowest}
 
 
-def markdown(rows: list[dict], threads: int) -> str:
+def markdown(rows: list[dict], threads: int, load: float | None = None) -> str:
+    """The table; ``load``: the machine's 1-minute load average when timing began (other jobs inflate the times)."""
     total = sum(row["seconds"] for row in rows)
+    busy = "" if load is None else (f", 1-minute load average {load:.1f} when it began"
+                                    + (" (other jobs were running)" if load > 0.5 else ""))
     lines = [f"Run times, `python -m poar_lite.bench.notebooks --threads {threads}` on {os.cpu_count()} cores "
-             f"({platform.processor() or platform.machine()}), {time.strftime('%Y-%m-%d')}:", "",
+             f"({platform.processor() or platform.machine()}), {time.strftime('%Y-%m-%d')}{busy}:", "",
              "| notebook | run time | slowest cell |", "|---|---|---|"]
     for row in rows:
         index, seconds = row["slowest_cell"]
@@ -59,11 +62,12 @@ def main(argv=None) -> int:
     paths = [Path(p) for p in args.notebooks] or sorted(Path("notebooks").glob("[0-9][0-9]_*.ipynb"))
     if not paths:
         parser.error("no notebooks found: run from the repository's root or name them")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     rows = []
     for path in paths:
         rows.append(time_notebook(path))
         print(f"{path.name}: {rows[-1]['seconds']:.0f} s", flush=True)
-    table = markdown(rows, args.threads)
+    table = markdown(rows, args.threads, load)
     print(table)
     if args.out:
         Path(args.out).write_text(table + "\n")
