@@ -331,6 +331,9 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
     if rows and any(label == versus for _, label in rows):
         parts.append(tier_markdown(tier_rows(runs, rows, versus, reps=reps),
                                    "Both tiers at equal samples (100k steps), reaching and circling pooled"))
+        parts.append(tier_markdown(tier_rows(runs, rows, REFERENCE, reps=reps),
+                                   "Both tiers at equal samples, pooled, against pixel PPO at the paper's update",
+                                   versus="paper-update pixel PPO"))
         parts.append(task_markdown(runs, rows, versus, "Both tiers at equal samples, task by task", reps=reps))
         timed = timed_rows(rows)
         seconds = {task: wall_clock_budget(runs, task, [label for _, label in timed]) for task in SWEEP_ENVS}
