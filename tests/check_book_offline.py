@@ -1,10 +1,11 @@
-"""The built book loads no script, stylesheet or font from the network (a course lab, a train), and no page declares
-a name twice with ``const`` or ``let`` in its inline scripts (a SyntaxError in the browser): ``make book`` runs this.
+"""The built book loads no script, stylesheet or font from the network (a course lab, a train), no page declares a
+name twice with ``const`` or ``let`` in its inline scripts (a SyntaxError in the browser), and every page with math
+loads MathJax (else its equations show as raw TeX): ``make book`` runs this.
 
     python tests/check_book_offline.py book/_build/html
 
-Exits 1, listing each page and address, if any page's <script src>, <link href> or CSS url() is remote, or a
-name is declared twice with const or let on one page.
+Exits 1, listing each page and address, if any page's <script src>, <link href> or CSS url() is remote, a name is
+declared twice with const or let on one page, or a page has math and no MathJax script.
 """
 from __future__ import annotations
 
@@ -40,19 +41,33 @@ def repeated_declarations(root: Path) -> list[str]:
     return found
 
 
+MATH = re.compile(r'class="math')
+MATHJAX = re.compile(r"""<script[^>]*\ssrc=["'][^"']*mathjax[^"']*["']""", re.I)
+
+
+def math_without_mathjax(root: Path) -> list[str]:
+    """Each page that has math (Sphinx marks it ``class="math..."``) but loads no MathJax script: its equations
+    would show as raw TeX."""
+    return [str(page.relative_to(root)) for page in sorted(root.rglob("*.html"))
+            if MATH.search(text := page.read_text(errors="replace")) and not MATHJAX.search(text)]
+
+
 def main(argv: list[str]) -> int:
     root = Path(argv[0] if argv else "book/_build/html")
     if not root.is_dir():
         print(f"{root} is not a built book: run `make book` first", file=sys.stderr)
         return 1
-    found, repeated = remote_loads(root), repeated_declarations(root)
+    found, repeated, raw = remote_loads(root), repeated_declarations(root), math_without_mathjax(root)
     for line in found:
         print(f"remote load: {line}", file=sys.stderr)
     for line in repeated:
         print(f"declared twice: {line}", file=sys.stderr)
+    for line in raw:
+        print(f"math but no MathJax: {line}", file=sys.stderr)
     print(f"{root}: {'no page loads anything from the network' if not found else f'{len(found)} remote loads'}; "
-          f"{'no name declared twice' if not repeated else f'{len(repeated)} names declared twice'}")
-    return 1 if found or repeated else 0
+          f"{'no name declared twice' if not repeated else f'{len(repeated)} names declared twice'}; "
+          f"{'every page with math loads MathJax' if not raw else f'{len(raw)} pages with math and no MathJax'}")
+    return 1 if found or repeated or raw else 0
 
 
 if __name__ == "__main__":

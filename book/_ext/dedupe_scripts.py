@@ -21,8 +21,9 @@ def _dedupe(app, pagename, templatename, context, doctree):
     for index, script in enumerate(scripts):
         if _declared(script):
             last[_declared(script)] = index
-    context["script_files"] = [script for index, script in enumerate(scripts)
-                               if not _declared(script) or last[_declared(script)] == index]
+    # in place: later handlers (sphinx.ext.mathjax adds its script on pages with math) append to this same list
+    context["script_files"][:] = [script for index, script in enumerate(scripts)
+                                  if not _declared(script) or last[_declared(script)] == index]
 
 
 def setup(app):
