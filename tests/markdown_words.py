@@ -16,11 +16,10 @@ MAX_WORDS, MAX_README_LINES = 2500, 150
 
 
 def markdown_words(path: Path) -> int:
-    """Words in the Markdown cells of a notebook: equations and link targets not counted."""
+    """Words in the Markdown cells of a notebook, counted as a reader meets them: every run of letters or digits,
+    equations and links included (a symbol in an equation is read too; a stricter count than a word processor's)."""
     text = " ".join(cell.source for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "markdown")
-    text = re.sub(r"\$\$.*?\$\$|\$[^$]*\$", " ", text, flags=re.S)  # equations
-    text = re.sub(r"\]\([^)]*\)", "]", text)  # link targets
-    return len(re.findall(r"[A-Za-z0-9][\w'-]*", text))
+    return len(re.findall(r"\w+", text))
 
 
 def main() -> int:
