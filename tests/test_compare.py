@@ -1,9 +1,11 @@
 """``train --compare``: a run set beside the stored runs of the same setting and of pixel PPO."""
+import csv
 import json
 import re
 import shutil
 
 import numpy as np
+import pytest
 
 from poar_lite.experiments.compare import comparison
 from poar_lite.experiments.results import RESULTS
@@ -23,20 +25,35 @@ def test_a_run_is_compared_with_its_setting_and_pixel_ppo(tmp_path):
 def test_a_run_is_set_beside_both_tiers_with_intervals(tmp_path):
     """On the tuned tier's tasks the run's regret is also given over paper-update pixel PPO's on seeds 0-9, beside
     that row's and tuned ground truth's interquartile means and intervals."""
-    from poar_lite.experiments.results import load_runs, select
-    from poar_lite.experiments.tiers import REFERENCE
+    from scipy import stats
+
+    from poar_lite.experiments.sweep import TUNED, update_label
+    from poar_lite.experiments.tiers import REFERENCE, describe_update
 
     stored = RESULTS / "MobileRobot-fixed" / "poar-split_srl=constant" / "seed0"
     shutil.copytree(stored, tmp_path / "run")
     lines = comparison(tmp_path / "run").splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("Beside notebook 09's two tiers"))
-    paper = [r.regret(100_000) for r in select(load_runs(), "MobileRobot-fixed", REFERENCE) if r.seed < 10]
-    own = json.loads((stored / "summary.json").read_text())["policy_regret"]
-    assert lines[start + 1].split()[-1] == f"{own / np.mean(paper):.3f}"
-    paper_row = next(line for line in lines[start:] if "the paper's update (10 seeds)" in line)
-    iqm, low, high = (float(x) for x in re.findall(r"\d+\.\d+", paper_row)[-3:])
-    assert low <= iqm <= high
-    assert any("ground-truth PPO, tuned (10 x 4, 0.003)" in line for line in lines[start:])
+    def regret(folder):  # by hand from metrics.csv: the trapezoid area of the gap to the expert, the whole run
+        with open(folder / "metrics.csv", newline="") as f:
+            rows = [(float(r["global_step"]), float(r["charts/episodic_return"])) for r in csv.DictReader(f)]
+        steps, returns = np.array([r for r in rows if not np.isnan(r[1])]).T
+        gap = json.loads((folder / "summary.json").read_text())["expert_return"] - returns
+        return float(np.sum((gap[1:] + gap[:-1]) / 2 * np.diff(steps)))
+
+    def row(label):
+        folders = sorted((RESULTS / "MobileRobot-fixed" / label).glob("seed[0-9]"))
+        return np.array([regret(folder) for folder in folders])
+
+    paper = row(REFERENCE)
+    assert len(paper) == 10
+    assert lines[start + 1].split()[-1] == f"{regret(stored) / paper.mean():.3f}"
+    tuned_gt = update_label("ppo-gt", *TUNED["ppo-gt"])
+    for name, label in (("the paper's update (10 seeds)", REFERENCE), (f"({describe_update(TUNED['ppo-gt'])})", tuned_gt)):
+        printed = next(line for line in lines[start:] if name in line)
+        iqm, low, high = (float(x) for x in re.findall(r"\d+\.\d+", printed)[-3:])
+        assert iqm == pytest.approx(stats.trim_mean(row(label) / paper.mean(), 0.25), abs=5e-4)
+        assert low < iqm < high and high - low < 0.5
 
 
 def test_no_tier_block_away_from_the_tuned_tier(tmp_path):

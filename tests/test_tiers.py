@@ -61,6 +61,22 @@ def test_sweep_rows_normalise_by_the_methods_own_paper_setting_and_pick_the_chea
         tiers.pick([])
 
 
+def test_equal_wall_clock_scores_every_run_over_the_same_window():
+    """``[0, W]`` for every run: the time before the first logged update is charged that update's gap, a run that
+    ended sooner its last gap, and a longer run is interpolated at W (not cut at its last point before it)."""
+    times = np.arange(1, 11) * 10.0  # an update logged every 10 s, the first at 10 s
+    steady = Run("Env", "m", 0, {"expert_return": 1.0}, times * 100, np.full(10, 0.5), None, seconds=times)
+    assert steady.regret_in_time(100.0) == pytest.approx(0.5 * 100)  # not 0.5 x 90: the first 10 s count
+    assert steady.regret_in_time(55.0) == pytest.approx(0.5 * 55)  # not 0.5 x 50: interpolated at 55 s
+    assert steady.regret_in_time(130.0) == pytest.approx(0.5 * 130)  # charged 0.5 for the 30 s after its end
+    climbing = Run("Env", "m", 0, {"expert_return": 1.0}, times * 100, 1.0 - times / 100, None, seconds=times)
+    # gap t / 100 from 10 s on, 0.1 before: 0.1 x 10 + (55^2 - 10^2) / 200
+    assert climbing.regret_in_time(55.0) == pytest.approx(1.0 + (55**2 - 10**2) / 200)
+    untimed = Run("Env", "m", 0, {"expert_return": 1.0}, times * 100, np.full(10, 0.5), "runs/x", seconds=None)
+    with pytest.raises(ValueError, match="time_s"):
+        untimed.regret_in_time(50.0)
+
+
 def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     runs = []
     for env in sweep.SWEEP_ENVS:
@@ -77,10 +93,6 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     assert rows["same"].p_better == pytest.approx(0.5) and not rows["same"].told_apart
     budget = {env: tiers.wall_clock_budget(runs, env, [tiers.REFERENCE, "tuned"]) for env in sweep.SWEEP_ENVS}
     assert budget == pytest.approx({env: 100.0 for env in sweep.SWEEP_ENVS})  # the cheaper runs' full length
-    quick = _run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005)  # ends at 50 s
-    # over 100 s it is charged its last gap (its curve ends at the expert: 0) for the 50 s after its end
-    assert quick.regret_in_time(100.0) == pytest.approx(quick.regret_in_time(50.0), rel=1e-9)
-    assert quick.regret_in_time(50.0) == pytest.approx(0.5 * 50 / 2, rel=0.02)
     slow = _run(sweep.SWEEP_ENVS[0], tiers.REFERENCE, 9, 0.5, seconds_per_step=0.0005)
     slow.returns[-1] = 0.5  # ends with a gap of 0.5: charged 0.5 x 50 s more
     assert slow.regret_in_time(100.0) - slow.regret_in_time(50.0) == pytest.approx(25.0)
@@ -139,7 +151,7 @@ def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
     import matplotlib
 
     matplotlib.use("Agg")
-    monkeypatch.setattr(sweep, "TUNED_LABELS", ())
+    monkeypatch.setattr(tiers, "TUNED_LABELS", ())
     monkeypatch.setattr(tiers, "after_poar_labels", lambda: [])
     versus = tiers.versus_label()
     levels = {sweep.update_label("ppo-pixels", *setting): 0.5 - 0.05 * i for i, setting in enumerate(sweep.PIXEL_GRID)}

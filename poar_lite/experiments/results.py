@@ -56,11 +56,19 @@ class Run:
     def regret_in_time(self, seconds: float) -> float:
         """Policy regret over the first ``seconds`` of wall-clock training, integrated over seconds instead of
         steps: a method whose updates cost more sees fewer steps in the same time. A run that ended sooner is
-        charged its last logged return's gap for the time left, as if its final policy had gone on collecting, so
-        that it is not scored over less time than the others."""
+        charged its last logged return's gap for the time left, as if its final policy had gone on collecting; the
+        time before its first logged update is charged that update's gap (a costlier update logs its first return
+        later); a longer run's curve is interpolated at ``seconds``. So every run is scored over ``[0, seconds]``."""
+        if self.seconds is None or not np.isfinite(self.seconds).all():
+            raise ValueError(f"{self.folder}: metrics.csv has no time_s (or a blank one), so this run cannot be "
+                             "scored at equal wall-clock")
         times, returns = learning_curve(self.seconds, self.returns)
-        if len(times) and times[-1] < seconds:
-            times, returns = np.append(times, seconds), np.append(returns, returns[-1])
+        if not len(times):
+            return float("nan")
+        at_window_end = returns[-1] if times[-1] <= seconds else np.interp(seconds, times, returns)
+        inside = times < seconds
+        times = np.concatenate([[0.0], times[inside], [seconds]])
+        returns = np.concatenate([[returns[0]], returns[inside], [at_window_end]])
         return curve_regret(times, returns, self.summary["expert_return"], seconds)
 
 
