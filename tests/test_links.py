@@ -40,3 +40,13 @@ def test_every_relative_link_stays_inside_the_lab_root_and_exists(path):
 @pytest.mark.parametrize("path, following", list(zip(FILES, FILES[1:])), ids=lambda p: getattr(p, "stem", ""))
 def test_each_notebook_links_to_the_next(path, following):
     assert following.name in list(links(path)), f"{path.name} has no link to {following.name}"
+
+
+def test_no_notebook_is_a_wall_of_text():
+    """The course's reading budget: at most 2,500 words of Markdown a notebook (``tests/markdown_words.py`` counts
+    every word, equations and links included) and a README of at most 150 lines."""
+    from markdown_words import MAX_README_LINES, MAX_WORDS, ROOT, markdown_words
+
+    over = {path.name: markdown_words(path) for path in FILES if markdown_words(path) > MAX_WORDS}
+    assert not over, f"over {MAX_WORDS} words of Markdown: {over}"
+    assert len((ROOT / "README.md").read_text().splitlines()) <= MAX_README_LINES
