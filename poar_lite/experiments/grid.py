@@ -26,6 +26,7 @@ import os
 import platform
 import shlex
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -75,15 +76,16 @@ class Grid:
         return summary
 
     def measured_cost(self, spec: RunSpec) -> float | None:
-        """The median wall time of the finished runs beside this one (same folder, other seeds, same steps), in
-        seconds, or None if none has finished: a better guide than ``spec.cost`` once one has."""
+        """The median wall time of the finished runs of this setting (its folder's seeds, this one's too if it has
+        finished, at the same steps), in seconds, or None if none has: a better guide than ``spec.cost`` once one
+        has. A resumed run's ``wall_time_s`` counts only its last session."""
         times = []
         for provenance in sorted(self.result_dir(spec).parent.glob("seed*/provenance.json")):
             summary = json.loads((provenance.parent / "summary.json").read_text())
             if summary.get("steps") == spec.steps:
                 times.append(json.loads(provenance.read_text()).get("wall_time_s"))
-        times = sorted(t for t in times if t)
-        return times[len(times) // 2] if times else None
+        times = [t for t in times if t]
+        return float(statistics.median(times)) if times else None
 
     def provenance(self, spec: RunSpec, wall_time_s: float) -> dict:
         return {"run_command": spec.command(), "grid_command": self.command,

@@ -257,10 +257,10 @@ def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
     circled (only if ``complete``)."""
     from .palette import color_of
 
-    paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None) or 1.0
+    paper = next((row.wall_s for row in rows if row.setting == tuple(PAPER_UPDATE)), None)
     cost = {}
-    for row in rows:
-        cost.setdefault(tuple(row.setting[:2]), row.wall_s / paper)
+    for row in rows:  # relative to the paper's update once it has runs, in seconds until then
+        cost.setdefault(tuple(row.setting[:2]), row.wall_s / paper if paper else row.wall_s)
     shapes = sorted(cost, key=lambda shape: (cost[shape], shape))
     picked = pick(rows) if rows and complete else None
     for lr, marker in zip(sorted({row.setting[2] for row in rows}), "os^vD"):
@@ -270,8 +270,10 @@ def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
     if picked is not None:
         ax.scatter(shapes.index(picked.setting[:2]), picked.mean_regret, s=150, facecolors="none",
                    edgecolors="black", zorder=4, label="picked")
-    ax.set_xticks(range(len(shapes)), [f"{e}x{m}\n{cost[(e, m)]:.2f}x" for e, m in shapes], fontsize=7)
-    ax.set_xlabel("update: epochs x minibatches (cost / the paper's 4 x 4)")
+    unit = "x" if paper else " s"
+    ax.set_xticks(range(len(shapes)), [f"{e}x{m}\n{cost[(e, m)]:.2f}{unit}" for e, m in shapes], fontsize=7)
+    ax.set_xlabel("update: epochs x minibatches (cost / the paper's {} x {})".format(*PAPER_UPDATE[:2]) if paper
+                  else "update: epochs x minibatches (seconds a run)")
     ax.set_ylabel("mean regret / paper setting's")
     ax.set_title(f"{method}: {len(rows)} settings, seeds {SWEEP_SEEDS[0]}-{SWEEP_SEEDS[-1]}", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
@@ -384,7 +386,9 @@ def sweep_figure(update_sweeps, folder) -> str:
     """``plot_sweep`` for each ``(method, grid, rows)`` side by side, saved as ``folder/tiers_sweep.png``."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(update_sweeps), figsize=(5 * len(update_sweeps), 3.6), squeeze=False)
+    update_sweeps = [sweep for sweep in update_sweeps if sweep[2]]  # a sweep with no finished runs draws nothing
+    fig, axes = plt.subplots(1, max(len(update_sweeps), 1), figsize=(5 * max(len(update_sweeps), 1), 3.6),
+                             squeeze=False)
     for ax, (method, grid, rows) in zip(axes[0], update_sweeps):
         plot_sweep(ax, rows, method, complete=len(rows) == len(grid))
     fig.tight_layout()
