@@ -1,5 +1,7 @@
 """Every page of the built book loads in headless Chromium without an uncaught JavaScript error (a SyntaxError from
-a name declared twice, a missing script): ``make book`` runs this where Chromium is installed.
+a name declared twice, a script that throws): ``make book`` runs this where Chromium is installed. (Headless Chromium
+logs no console line for a missing script; ``check_book_offline.py`` checks that every local file a page loads
+exists.)
 
     python tests/check_book_js.py book/_build/html
 
@@ -32,10 +34,14 @@ def browser() -> str | None:
 
 
 def page_errors(executable: str, url: str, timeout: float = 60.0) -> list[str]:
-    """The uncaught errors Chromium's console reports while ``url`` loads and runs its scripts for 3 s."""
-    done = subprocess.run([executable, "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
-                           "--v=0", "--virtual-time-budget=3000", "--dump-dom", url],
-                          capture_output=True, text=True, timeout=timeout)
+    """The uncaught errors that Chromium's console reports while ``url`` loads and runs its scripts for 3 s; a page
+    that does not finish within ``timeout`` seconds is one error too."""
+    try:
+        done = subprocess.run([executable, "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+                               "--v=0", "--virtual-time-budget=3000", "--dump-dom", url],
+                              capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return [f"did not finish loading within {timeout:g} s"]
     return [f"{message} ({source})" for message, source in CONSOLE.findall(done.stderr) if "Uncaught" in message]
 
 

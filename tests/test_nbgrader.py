@@ -10,6 +10,11 @@ training demos, which grade nothing and which nbval already runs in full; cuttin
 the whole course a few minutes instead of ~25. Notebook 00 is submitted whole, as a witness that an uncut submission
 grades the same. ``POAR_LITE_GRADE_WHOLE=1`` submits every notebook whole; ``POAR_LITE_GRADE_ONLY="0[01]_*"`` grades
 only the notebooks that glob names.
+
+The release is autograded on notebooks 00 and 01 only, as a witness that the gradebook scores stubs zero: for every
+notebook the test checks instead that each released solution cell is, character for character, the stub that
+``tests/test_exercises.py`` runs every check against (and sees fail). Autograding all twelve releases ran the
+course's cells a third time for no check that this one lacks; ``POAR_LITE_GRADE_RELEASE=all`` does it anyway.
 """
 from __future__ import annotations
 
@@ -21,6 +26,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from exercises import exercises
 
 pytest.importorskip("nbgrader")
 
@@ -30,6 +36,8 @@ ASSIGNMENT = "notebooks"
 ONLY = os.environ.get("POAR_LITE_GRADE_ONLY", "*")
 #: which are submitted whole, not cut after their last graded cell
 WHOLE = "*" if os.environ.get("POAR_LITE_GRADE_WHOLE") == "1" else "00_*"
+#: which released notebooks are autograded (the others are checked against test_exercises' stubs)
+RELEASE_GRADED = "*" if os.environ.get("POAR_LITE_GRADE_RELEASE") == "all" else "0[01]_*"
 
 
 def course_copy(where: Path) -> Path:
@@ -67,12 +75,14 @@ def cut_after_last_grade(path: Path) -> None:
     nbformat.write(nb, path)
 
 
-def submit(root: Path, student: str, notebooks: Path) -> None:
+def submit(root: Path, student: str, notebooks: Path, only: str = "*") -> None:
+    """Hand in the notebooks that the glob ``only`` names, each cut after its last graded cell unless ``WHOLE``."""
     target = root / "course" / "submitted" / student / ASSIGNMENT
-    shutil.copytree(notebooks, target)
-    for path in target.glob("*.ipynb"):
+    target.mkdir(parents=True)
+    for path in notebooks.glob(f"{only}.ipynb"):
+        shutil.copy(path, target)
         if not path.match(f"{WHOLE}.ipynb"):
-            cut_after_last_grade(path)
+            cut_after_last_grade(target / path.name)
 
 
 def score(root: Path, student: str) -> tuple[float, float]:
@@ -92,8 +102,11 @@ def test_release_strips_solutions_and_autograding_scores_solution_full_and_relea
         assert "### BEGIN SOLUTION" not in text and "### BEGIN HIDDEN TESTS" not in text, path.name
         assert all(not cell.get("outputs") for cell in nb.cells if cell.cell_type == "code"), f"{path.name} has outputs"
         assert "raise NotImplementedError()" in text, f"{path.name} has no exercise left to do"
+        for exercise in exercises(roots["release"] / ASSIGNMENT / path.name):
+            assert nb.cells[exercise.solution_index].source == exercise.stub, (
+                f"{path.name}, {exercise.grade_id}: nbgrader's release differs from the stub test_exercises checks")
     submit(roots["solution"], "solution", roots["solution"] / ASSIGNMENT)
-    submit(roots["release"], "release", released["release"])
+    submit(roots["release"], "release", released["release"], only=RELEASE_GRADED)
     graders = {side: nbgrader(root, "autograde", ASSIGNMENT, "--create", "--force", wait=False)
                for side, root in roots.items()}
     logs = {side: process.communicate()[0] for side, process in graders.items()}
@@ -103,4 +116,4 @@ def test_release_strips_solutions_and_autograding_scores_solution_full_and_relea
     assert full_max == points, f"the gradebook counts {full_max} points, the notebooks hold {points}"
     assert full_max > 0 and full == full_max, f"the solutions score {full} of {full_max}\n{logs['solution'][-3000:]}"
     zero, zero_max = score(roots["release"], "release")
-    assert zero_max == full_max and zero == 0, f"the release scores {zero} of {zero_max}\n{logs['release'][-3000:]}"
+    assert zero_max > 0 and zero == 0, f"the release scores {zero} of {zero_max}\n{logs['release'][-3000:]}"
