@@ -58,8 +58,11 @@ def stratified_bootstrap_ci(scores: Scores, statistic: Callable[[Scores], float]
 
 
 def _task_probability(x: np.ndarray, y: np.ndarray) -> float:
-    """P(a run of x < a run of y) on one task, ties one half: the Mann-Whitney U of (y, x) over n m."""
-    return float(stats.mannwhitneyu(y, x, alternative="two-sided").statistic / (len(x) * len(y)))
+    """P(a run of x < a run of y) on one task, ties one half, over all n m pairs (the Mann-Whitney U of (y, x) over
+    n m, counted pair by pair: scipy's ``mannwhitneyu`` gives the same number far more slowly, and the bootstrap
+    calls this 2000 times a task)."""
+    below, tied = x[:, None] < y[None, :], x[:, None] == y[None, :]
+    return float((below.sum() + 0.5 * tied.sum()) / (len(x) * len(y)))
 
 
 def probability_of_improvement(x: Scores, y: Scores) -> float:

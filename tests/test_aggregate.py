@@ -90,3 +90,16 @@ def test_agrees_with_rliable():
         [rliable_metrics.aggregate_iqm(s)]), reps=4000)[1]["x"][:, 0]
     low, high = aggregate.stratified_bootstrap_ci(x, reps=4000)
     assert -intervals[1] == pytest.approx(low, abs=0.03) and -intervals[0] == pytest.approx(high, abs=0.03)
+
+
+def test_the_pairwise_probability_is_the_mann_whitney_statistic_ties_included():
+    """P(X < Y) on one task, counted over pairs, equals scipy's U of (y, x) over n m exactly, with ties."""
+    from scipy import stats
+
+    from poar_lite.aggregate import probability_of_improvement
+
+    rng = np.random.default_rng(3)
+    for n, m in ((10, 10), (3, 7), (1, 5)):
+        x, y = rng.integers(0, 6, n).astype(float), rng.integers(0, 6, m).astype(float)  # many ties
+        expected = stats.mannwhitneyu(y, x, alternative="two-sided").statistic / (n * m)
+        assert probability_of_improvement({"t": x}, {"t": y}) == expected
