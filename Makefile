@@ -33,7 +33,7 @@ tour: $(VENV)/.installed  ## experts and random policies on every env, pictures 
 # one torch thread per pytest worker: two workers with two threads each on two cores run several times slower
 test: $(VENV)/.installed-test  ## unit tests, every notebook under nbval, the book
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest tests notebooks --nbval --nbval-current-env \
-	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
+	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q --durations=20
 	$(MAKE) --no-print-directory book
 
 unit: $(VENV)/.installed-test
@@ -41,7 +41,7 @@ unit: $(VENV)/.installed-test
 
 notebooks: $(VENV)/.installed-test
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest notebooks --nbval --nbval-current-env \
-	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q
+	    --nbval-sanitize-with tests/sanitize.cfg -n 2 --dist loadfile -q --durations=20
 
 book: $(VENV)/.installed-test  ## the website, from the stored notebook outputs (no execution), warnings as errors
 	rm -rf book/_build
