@@ -124,13 +124,11 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
     return "\n".join(lines)
 
 
-def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, title: str = "", seconds=None,
+def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, title: str = "",
                   tasks=SWEEP_ENVS, reps: int = 2000) -> str:
-    """``tier_rows`` task by task, in one table: per task, the IQM regret [95% CI] and P(better than ``versus``)
-    [95% CI], with the seeds behind them."""
-    per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), reps=reps,
-                                                     seconds={task: seconds[task]} if seconds else None)}
-                for task in tasks}
+    """``tier_rows`` at equal samples task by task, in one table: per task, the IQM regret [95% CI] and P(better
+    than ``versus``) [95% CI], with the seeds behind them."""
+    per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), reps=reps)} for task in tasks}
     lines = [f"**{title}**", ""] if title else []
     lines += ["| tier | method | " + " | ".join(f"{task}: seeds, IQM [95% CI], P(better) [95% CI]" for task in tasks)
               + " |", "|---|---|" + "---|" * len(tasks)]
