@@ -57,7 +57,8 @@ def repeated_declarations(root: Path) -> list[str]:
     return found
 
 
-LOCAL = re.compile(r"""<script[^>]*\ssrc=["']([^"':?#]+)|<link[^>]*\srel=["']stylesheet["'][^>]*\shref=["']([^"':?#]+)""")
+LOADS = re.compile(r"<script[^>]*>|<link[^>]*>")
+ATTRIBUTE = {name: re.compile(rf"""\s{name}=["']([^"']*)["']""") for name in ("src", "href", "rel")}
 
 
 def missing_files(root: Path) -> list[str]:
@@ -67,9 +68,13 @@ def missing_files(root: Path) -> list[str]:
     for page in sorted(root.rglob("*.html")):
         if page.relative_to(root).parts[0] == "_static":
             continue  # the theme's Jinja macros, copied as they are: templates, not pages
-        for match in LOCAL.finditer(page.read_text(errors="replace")):
-            target = match.group(1) or match.group(2)
-            if not (page.parent / target).resolve().is_file():
+        for tag in LOADS.findall(page.read_text(errors="replace")):
+            values = {name: match[1] for name, pattern in ATTRIBUTE.items() if (match := pattern.search(tag))}
+            if tag.startswith("<link") and values.get("rel") != "stylesheet":
+                continue  # canonical, next/prev and the like load nothing
+            target = (values.get("src") or values.get("href") or "").split("?")[0].split("#")[0]
+            if target and ":" not in target and not target.startswith("//") \
+                    and not (page.parent / target).resolve().is_file():
                 found.append(f"{page.relative_to(root)}: {target}")
     return found
 

@@ -39,6 +39,10 @@ def test_a_local_script_or_stylesheet_not_in_the_build_is_caught(tmp_path):
     root = site_with_files(tmp_path, good=GOOD)
     (root / "_static" / "theme.css").unlink()
     assert missing_files(root) == ["good.html: _static/theme.css"]
+    # attributes in another order, a query string: the same file, still missing
+    site(root, reordered=GOOD.replace('rel="stylesheet" href="_static/theme.css"',
+                                      'href="_static/theme.css?v=1" rel="stylesheet"'))
+    assert missing_files(root) == ["good.html: _static/theme.css", "reordered.html: _static/theme.css"]
 
 
 def test_a_remote_script_or_stylesheet_is_caught(tmp_path):

@@ -34,6 +34,7 @@ def test_a_run_is_set_beside_both_tiers_with_intervals(tmp_path):
     shutil.copytree(stored, tmp_path / "run")
     lines = comparison(tmp_path / "run").splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("Beside notebook 09's two tiers"))
+
     def regret(folder):  # by hand from metrics.csv: the trapezoid area of the gap to the expert, the whole run
         with open(folder / "metrics.csv", newline="") as f:
             rows = [(float(r["global_step"]), float(r["charts/episodic_return"])) for r in csv.DictReader(f)]
@@ -49,7 +50,8 @@ def test_a_run_is_set_beside_both_tiers_with_intervals(tmp_path):
     assert len(paper) == 10
     assert lines[start + 1].split()[-1] == f"{regret(stored) / paper.mean():.3f}"
     tuned_gt = update_label("ppo-gt", *TUNED["ppo-gt"])
-    for name, label in (("the paper's update (10 seeds)", REFERENCE), (f"({describe_update(TUNED['ppo-gt'])})", tuned_gt)):
+    for name, label in (("the paper's update (10 seeds)", REFERENCE),
+                        (f"({describe_update(TUNED['ppo-gt'])})", tuned_gt)):
         printed = next(line for line in lines[start:] if name in line)
         iqm, low, high = (float(x) for x in re.findall(r"\d+\.\d+", printed)[-3:])
         assert iqm == pytest.approx(stats.trim_mean(row(label) / paper.mean(), 0.25), abs=5e-4)

@@ -92,8 +92,9 @@ def comparison(run_dir: str | Path, root: str | Path = RESULTS) -> str:
 
 
 def tier_lines(runs, env: str, own: float) -> list[str]:
-    """This run's regret ``own`` (over its whole curve) beside the headline PPO rows of both tiers on ``env`` (seeds 0-9), each normalised by the
-    mean regret of pixel PPO at the paper's update on those seeds; no lines where those runs are not stored."""
+    """This run's regret ``own`` (over its whole curve) beside the headline PPO rows of both tiers on ``env`` (seeds
+    0-9), each normalised by the mean regret of pixel PPO at the paper's update on those seeds; no lines where those
+    runs are not stored."""
     # every run over its whole curve, as notebook 09's tables score them (a 100k-step run logs up to 100,352)
     paper = [r.regret() for r in select(runs, env, REFERENCE) if r.seed in TUNED_SEEDS]
     if not paper:
