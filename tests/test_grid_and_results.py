@@ -110,7 +110,35 @@ def test_grid_list_uses_measured_wall_times(tmp_path, capsys):
     finished.mkdir(parents=True)
     (finished / "summary.json").write_text(json.dumps({"steps": specs[0].steps}))
     (finished / "provenance.json").write_text(json.dumps({"wall_time_s": 600.0}))
+    (finished / "config.json").write_text(json.dumps({"method": specs[0].method, "steps": specs[0].steps,
+                                                      "config": dict(specs[0].config)}))
     assert grid.measured_cost(specs[1]) == 600.0
     assert main(["--list", "--experiment", "sweep_ppo_gt", "--out", str(tmp_path)]) == 0
     line = next(row for row in capsys.readouterr().out.splitlines() if specs[1].key in row)
     assert line.startswith("todo") and "~10 min (measured)" in line
+
+
+def test_grid_list_scales_estimates_by_what_a_family_took(tmp_path, capsys):
+    """A setting with no finished run is estimated from its family's finished runs at the same update (else at
+    any): a POAR run at 10 x 8 that took three times its estimate makes another 10 x 8 POAR setting cost three
+    times its own, and leaves a 4 x 4 one at the ratio of the nearest it has (the same, as it is the only one)."""
+    from poar_lite.experiments.sweep import sweep_poar
+
+    specs = sweep_poar()
+    first, other = specs[0], next(spec for spec in specs if spec.label != specs[0].label)
+    grid = Grid(out=tmp_path)
+    assert grid.load_factor(other) is None
+    finished = grid.result_dir(first)
+    finished.mkdir(parents=True)
+    (finished / "summary.json").write_text(json.dumps({"steps": first.steps}))
+    (finished / "provenance.json").write_text(json.dumps({"wall_time_s": 3 * first.cost}))
+    (finished / "config.json").write_text(json.dumps({"method": first.method, "steps": first.steps,
+                                                      "config": dict(first.config)}))
+    assert grid.load_factor(other) == pytest.approx(3.0)
+    paper_shape = RunSpec(first.env, first.method, 0, first.steps, config=(("n_epochs", 4), ("n_minibatches", 4)))
+    assert paper_shape.cost < first.cost and grid.load_factor(paper_shape) == pytest.approx(3.0)
+    pixel = RunSpec(first.env, "ppo-pixels", 0, first.steps)
+    assert grid.load_factor(pixel) is None  # another family's runs say nothing
+    assert main(["--list", "--experiment", "sweep_poar", "--out", str(tmp_path)]) == 0
+    line = next(row for row in capsys.readouterr().out.splitlines() if other.key in row)
+    assert line.startswith("todo") and f"~{3 * other.cost / 60:.0f} min (estimated x3.0 as poar's" in line

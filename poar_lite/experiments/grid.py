@@ -87,6 +87,23 @@ class Grid:
         times = [t for t in times if t]
         return float(statistics.median(times)) if times else None
 
+    def load_factor(self, spec: RunSpec) -> float | None:
+        """How many times its ``RunSpec.cost`` a run like ``spec`` took: the median of measured over estimated wall
+        time of the finished runs under ``out`` of its method family at its update (epochs x minibatches), else at
+        any update, or None if none has finished. The estimate assumes a core to itself and an update that costs
+        what pixel PPO's does; the grid's runs share their cores, and the SRL methods' updates cost more."""
+        ratios = {True: [], False: []}  # at spec's update, at another
+        for provenance in self.out.glob("*/*/seed*/provenance.json"):
+            wall_time_s = json.loads(provenance.read_text()).get("wall_time_s")
+            run = json.loads((provenance.parent / "config.json").read_text())
+            update = {name: run["config"][name] for name in ("n_epochs", "n_minibatches") if name in run["config"]}
+            like = RunSpec(provenance.parents[2].name, run["method"], 0, run["steps"],
+                           config=tuple(sorted(update.items())))
+            if wall_time_s and like.family == spec.family:
+                ratios[like.intensity_factor == spec.intensity_factor].append(wall_time_s / like.cost)
+        chosen = ratios[True] or ratios[False]
+        return float(statistics.median(chosen)) if chosen else None
+
     def provenance(self, spec: RunSpec, wall_time_s: float) -> dict:
         return {"run_command": spec.command(), "grid_command": self.command,
                 "git_commit": _git("rev-parse", "HEAD"), "git_dirty": bool(_git("status", "--porcelain", "--", "poar_lite", "envs")),
@@ -189,10 +206,19 @@ def main(argv=None) -> int:
     grid = Grid(out=Path(args.out), runs=Path(args.runs), threads=args.threads)
     if args.list:
         # where runs beside one have finished, their median wall time (measured as the grid ran them, --jobs 2 on
-        # 2 cores) replaces the per-step estimate, which knows nothing of this machine's load
-        costs = {spec: grid.measured_cost(spec) or spec.cost for spec in specs}
+        # 2 cores) replaces the per-step estimate; elsewhere the estimate is scaled by what its method family's
+        # finished runs took against theirs (the per-step figures know nothing of this machine's load)
+        factors = {}  # one per (family, update): reading every run's files once per spec would take a while
+        costs, hows = {}, {}
         for spec in specs:
-            how = "measured" if grid.measured_cost(spec) else "estimated"
+            key = (spec.family, spec.intensity_factor)
+            factors[key] = factors[key] if key in factors else grid.load_factor(spec)
+            measured, factor = grid.measured_cost(spec), factors[key]
+            costs[spec] = measured or spec.cost * (factor or 1)
+            hows[spec] = ("measured" if measured else f"estimated x{factor:.1f} as {spec.family}'s finished runs"
+                          if factor else "estimated")
+        for spec in specs:
+            how = hows[spec]
             print(f"{'done' if grid.is_done(spec) else 'todo'}  {spec.key:60s} {spec.steps:>8d} steps  "
                   f"~{costs[spec] / 60:.0f} min ({how})")
         for what, chosen in (("all of it", specs), ("left", [spec for spec in specs if not grid.is_done(spec)])):

@@ -62,13 +62,17 @@ class RunSpec:
         return f"{self.env}/{self.label or self.method}/seed{self.seed}"
 
     @property
+    def family(self) -> str:
+        """The key of ``SECONDS_PER_STEP`` this run's method costs like (the first that its name starts with)."""
+        return next(name for name in SECONDS_PER_STEP if self.method.startswith(name))
+
+    @property
     def cost(self) -> float:
         """An estimate of this run's seconds on one core (``SECONDS_PER_STEP``), to order and to plan the grid."""
-        family = next(name for name in SECONDS_PER_STEP if self.method.startswith(name))
-        per_step = SECONDS_PER_STEP[family]
+        per_step = SECONDS_PER_STEP[self.family]
         if self.env == "ArmButton" and self.method != "ppo-gt":
             per_step += ARM_RENDER_SECONDS_PER_STEP
-        pretrain = DECOUPLED_PRETRAIN_SECONDS if family == "decoupled" else 0
+        pretrain = DECOUPLED_PRETRAIN_SECONDS if self.family == "decoupled" else 0
         return self.steps * per_step * self.intensity_factor + pretrain
 
     @property
