@@ -121,6 +121,39 @@ def test_the_stored_sweep_still_picks_the_tuned_settings(method):
     assert tiers.pick(rows).setting == tuple(sweep.TUNED[method])
 
 
+@pytest.mark.parametrize("method", ["poar-split", "decoupled-split"])
+def test_the_stored_srl_sweeps_still_pick_the_tuned_knobs(method):
+    """``sweep.TUNED_POAR`` / ``TUNED_DECOUPLED_LR`` are written down from their sweeps: a complete sweep in
+    data/results must still pick them, and a knob stays None only while its sweep is incomplete."""
+    [(_, grid, label_of, *_)] = [found for found in tiers.srl_sweeps() if found[0] == method]
+    rows = tiers.sweep_rows(_stored_runs(), method, grid, label_of=label_of, reference=tiers.versus_label())
+    lr = sweep.TUNED_DECOUPLED_LR
+    tuned = sweep.TUNED_POAR if method == "poar-split" else None if lr is None else (lr,)
+    if tuned is None:
+        assert len(rows) < len(grid), f"the sweep of {method} is complete: write its pick into sweep.py"
+    else:
+        assert len(rows) == len(grid), f"the sweep of {method} is incomplete in data/results"
+        assert tiers.pick(rows).setting == tuple(tuned)
+        assert {spec.label for spec in sweep.tuned_srl() if spec.method == method} == {tiers.pick(rows).label}
+
+
+def test_tuned_srl_trains_each_picked_knob_on_the_reported_seeds(monkeypatch):
+    monkeypatch.setattr(sweep, "TUNED_POAR", None)
+    monkeypatch.setattr(sweep, "TUNED_DECOUPLED_LR", None)
+    assert sweep.tuned_srl() == []  # nothing before a sweep has picked
+    monkeypatch.setattr(sweep, "TUNED_POAR", (1.0, "constant"))
+    monkeypatch.setattr(sweep, "TUNED_DECOUPLED_LR", 3e-3)
+    specs = sweep.tuned_srl()
+    assert len(specs) == 40 and {spec.seed for spec in specs} == set(sweep.TUNED_SEEDS)
+    assert {spec.env for spec in specs} == set(sweep.SWEEP_ENVS)
+    assert {spec.label for spec in specs} == {"poar-split_e10m8_lr0.001_a1_constant",
+                                              "decoupled-split_e10m8_lr0.003_rec2"}
+    poar = next(spec for spec in specs if spec.method == "poar-split")
+    assert dict(poar.config)["alpha"] == 1.0 and dict(poar.config)["srl_schedule"] == "constant"
+    # the same folders as their sweep's runs: the sweep's seeds and the reported ones sit side by side
+    assert poar.label in {spec.label for spec in sweep.sweep_poar()}
+
+
 def test_a_method_the_cost_table_lacks_falls_back_to_the_runs_wall_times():
     paper = sweep.update_label("ppo-pixels", *sweep.PAPER_UPDATE)
     runs = [_run(env, paper, seed, 0.5, 0.002) for env in sweep.SWEEP_ENVS for seed in sweep.SWEEP_SEEDS]
@@ -138,10 +171,16 @@ def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
     assert {spec.label for spec in sweep.sweep_decoupled()} == {decoupled_label(decoupled, *lr) for lr in lrs}
     versus = tiers.versus_label()
     levels = {versus: 0.4, label_of(poar, *grid[0]): 0.6, label_of(poar, *grid[1]): 0.2}
-    runs = [_run(env, label, seed, level) for env in sweep.SWEEP_ENVS for label, level in levels.items()
-            for seed in sweep.SWEEP_SEEDS]
+    # the paper's knob ran beside a heavier load: twice the wall time for the same computation
+    slow = {label_of(poar, *grid[0]): 0.002}
+    runs = [_run(env, label, seed, level, slow.get(label, 0.001)) for env in sweep.SWEEP_ENVS
+            for label, level in levels.items() for seed in sweep.SWEEP_SEEDS]
     rows = tiers.sweep_rows(runs, poar, grid, label_of=label_of, reference=versus)
     assert [row.mean_regret for row in rows] == pytest.approx([1.5, 0.5])  # the third setting has no runs
+    # alpha and the lr2 schedule change nothing an update computes: one cost for all, whatever load each ran beside
+    assert rows[0].wall_s == rows[1].wall_s
+    assert tiers.pick(rows).setting == grid[1]
+    assert tiers.pick(rows, tolerance=3.0).setting == grid[0]  # within the tolerance and as cheap: the sweep's first
     table = tiers.sweep_markdown(rows, complete=False, header=header, describe=describe, baseline=grid[0])
     assert "| 0.001, constant |" in table and "cost / 0.001, original's" in table
 

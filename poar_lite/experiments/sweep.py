@@ -14,7 +14,8 @@ All on reaching (fixed target) and circling, 100k steps, on ``SWEEP_SEEDS``, whi
 (``pick``) is the cheapest setting whose mean normalised regret is within ``TOLERANCE`` of the best one's, because
 more epochs cost wall time: fewer, larger minibatches are far cheaper on a CPU than many small ones.
 The picked settings are written down in ``TUNED`` and the tests check that the sweep in ``data/results`` still picks
-them; the ``tuned`` experiment trains them on ``TUNED_SEEDS``.
+them; the ``tuned`` experiment trains them on ``TUNED_SEEDS``, and ``tuned_srl`` POAR and the decoupled baseline at
+the knobs their sweeps picked (``TUNED_POAR``, ``TUNED_DECOUPLED_LR``).
 """
 from __future__ import annotations
 
@@ -134,6 +135,20 @@ def sweep_decoupled(seeds=None) -> list[RunSpec]:
             for lr in lrs for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
 
 
+def tuned_srl(seeds=None) -> list[RunSpec]:
+    """The headline's SRL rows on ``TUNED_SEEDS``, on pixel PPO's tuned update: POAR-split at the knobs its sweep
+    picked (``TUNED_POAR``) and the decoupled baseline at its picked PPO-phase lr (``TUNED_DECOUPLED_LR``); each
+    only once its sweep has picked."""
+    specs = []
+    if TUNED_POAR is not None:
+        specs += [_poar_spec("tuned_srl", env, "poar-split", seed, *TUNED_POAR)
+                  for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
+    if TUNED_DECOUPLED_LR is not None:
+        specs += [_decoupled_spec("tuned_srl", env, "decoupled-split", seed, TUNED_DECOUPLED_LR)
+                  for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
+    return specs
+
+
 def gt_bound(seeds=None) -> list[RunSpec]:
     """Tuned ground-truth PPO on the two other tasks, the random target and the arm (300k steps each, as their
     pixel rows in the paper's tier), so that the bound is checked on all four tasks."""
@@ -149,8 +164,8 @@ AFTER_POAR_SEEDS = TUNED_SEEDS[:5]
 
 def after_poar(seeds=None) -> list[RunSpec]:
     """DrAC's and the naive augmented PPO on pixel PPO's tuned update; POAR with the self-predictive prior in place
-    of forward + inverse, and POAR with DrAC, at POAR's tuned knobs (``TUNED_POAR``, the paper's until picked)."""
-    alpha, schedule = TUNED_POAR
+    of forward + inverse, and POAR with DrAC, at POAR's tuned knobs (``TUNED_POAR``; the paper's until picked)."""
+    alpha, schedule = TUNED_POAR or POAR_KNOBS[0]
     specs = [_update_spec("after_poar", env, method, seed, pixel_update())
              for method in ("ppo-pixels-drac", "ppo-pixels-naive") for env in SWEEP_ENVS
              for seed in seeds or AFTER_POAR_SEEDS]
@@ -169,7 +184,7 @@ def after_poar_labels() -> list[str]:
 
 SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_ppo_gt_edge,
                      "sweep_ppo_pixels": sweep_ppo_pixels, "sweep_ppo_pixels_edge": sweep_ppo_pixels_edge,
-                     "paper_tier": paper_tier, "tuned": tuned,
+                     "paper_tier": paper_tier, "tuned": tuned, "tuned_srl": tuned_srl,
                      "sweep_poar": sweep_poar, "sweep_decoupled": sweep_decoupled, "gt_bound": gt_bound,
                      "after_poar": after_poar}
 
@@ -177,7 +192,9 @@ SWEEP_EXPERIMENTS = {"sweep_ppo_gt": sweep_ppo_gt, "sweep_ppo_gt_edge": sweep_pp
 TUNED: dict = {"ppo-gt": (10, 4, 3e-3), "ppo-pixels": (10, 8, 1e-3)}
 #: POAR's own knobs in ``sweep_poar``: (alpha, lr2 schedule); the paper's first
 POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
-#: POAR's knobs that its sweep picked (the paper's until it has)
-TUNED_POAR = POAR_KNOBS[0]
-#: further tuned rows that the headline reports (POAR's and decoupled's, on PPO's tuned update)
-TUNED_LABELS: tuple = ()
+#: POAR's knobs (alpha, lr2 schedule) that ``sweep_poar`` picked (None until it has; a test checks the pick)
+TUNED_POAR: tuple | None = None
+#: the decoupled PPO phase's lr that ``sweep_decoupled`` picked (None until it has; a test checks the pick)
+TUNED_DECOUPLED_LR: float | None = None
+#: further tuned rows that the headline reports: ``tuned_srl``'s (POAR's and decoupled's, on PPO's tuned update)
+TUNED_LABELS: tuple = tuple(dict.fromkeys(spec.label for spec in tuned_srl(seeds=TUNED_SEEDS[:1])))

@@ -170,10 +170,12 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
     paper's setting), or by ``reference``'s runs on those seeds (POAR's and decoupled's own knobs: by tuned pixel
     PPO). ``costs``: ``load_update_costs()``'s table; a row's ``wall_s`` is then its seconds per update there times
     the updates of a run (measured side by side, so fair between settings), else (a method or shape it has not
-    timed) the mean wall time of the sweep's runs of the same shape (of the same setting, for knobs that are not
-    an update's shape)."""
+    timed) the mean wall time of the sweep's runs of the same shape. Knobs that are not an update's shape (POAR's
+    alpha > 0 and lr2 schedule, the decoupled PPO phase's lr) change nothing an update computes, so their rows
+    share one cost, the mean over all the sweep's runs: their pick is then the best, not the one that happened to
+    run beside a lighter load."""
     reference = reference or label_of(method, *PAPER_UPDATE)
-    shape_of = (lambda setting: tuple(setting[:2])) if label_of is update_label else tuple
+    shape_of = (lambda setting: tuple(setting[:2])) if label_of is update_label else (lambda setting: ())
     # an update's cost depends on its epochs and minibatches, not on the learning rate: pool the wall times of
     # every setting with the same two, which evens out the load of whatever else ran beside the sweep
     walls_by_shape: dict = {}
@@ -203,7 +205,8 @@ def sweep_rows(runs: list[Run], method: str, grid, seeds=SWEEP_SEEDS, tasks=SWEE
 
 
 def pick(rows: list[SweepRow], tolerance: float = TOLERANCE) -> SweepRow:
-    """The cheapest setting (mean wall time) whose mean regret is within ``tolerance`` of the best one's."""
+    """The cheapest setting (mean wall time) whose mean regret is within ``tolerance`` of the best one's; of
+    equally cheap ones, the first in the sweep's order (the paper's setting comes first)."""
     if not rows:
         raise ValueError("no sweep rows to pick from: train the sweep first (python -m poar_lite grid "
                          "--experiment sweep_ppo_gt ...)")
