@@ -1,5 +1,5 @@
 """Statistics over seeds and tasks that hold at 10 seeds (Agarwal et al. 2021, "Deep RL at the edge of the
-statistical precipice"; their rliable library is archived, so these are numpy / scipy.stats versions).
+statistical precipice"; their rliable library is archived, so these are numpy versions, tested against scipy.stats).
 
 Scores here are *normalised policy regrets*, one per run, grouped by task: ``{"MobileRobot-fixed": (n,) array, ...}``.
 Lower regret is better, the opposite of rliable's convention, and every function below says which way it reads.
@@ -19,7 +19,6 @@ from __future__ import annotations
 from typing import Callable, Mapping
 
 import numpy as np
-from scipy import stats
 
 Scores = Mapping[str, np.ndarray]
 
@@ -41,7 +40,14 @@ def _checked(scores: Scores, name: str = "scores") -> dict[str, np.ndarray]:
 
 def iqm(scores: Scores) -> float:
     """Interquartile mean of every run's score, pooled over tasks (scipy's 25% trimmed mean)."""
-    return float(stats.trim_mean(np.concatenate(list(_checked(scores).values())), 0.25))
+    return _trimmed_mean(np.concatenate(list(_checked(scores).values())))
+
+
+def _trimmed_mean(values: np.ndarray) -> float:
+    """``scipy.stats.trim_mean(values, 0.25)`` of a 1-D float64 array by the same partition and mean, so the same
+    number, without scipy's checks on every call (they took most of the 2000 resamples of an interval)."""
+    cut = int(0.25 * len(values))
+    return float(np.partition(values, (cut, len(values) - cut - 1))[cut:len(values) - cut].mean())
 
 
 def stratified_bootstrap_ci(scores: Scores, statistic: Callable[[Scores], float] = iqm, reps: int = 2000,

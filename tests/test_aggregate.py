@@ -103,3 +103,16 @@ def test_the_pairwise_probability_is_the_mann_whitney_statistic_ties_included():
         x, y = rng.integers(0, 6, n).astype(float), rng.integers(0, 6, m).astype(float)  # many ties
         expected = stats.mannwhitneyu(y, x, alternative="two-sided").statistic / (n * m)
         assert probability_of_improvement({"t": x}, {"t": y}) == expected
+
+
+def test_the_iqm_is_scipys_trimmed_mean_bit_for_bit():
+    """``iqm`` partitions and averages as scipy's trim_mean does (without its per-call checks): the same float,
+    ties and every length from 1 on included, so the intervals built on it did not move."""
+    from scipy import stats
+
+    rng = np.random.default_rng(0)
+    for n in range(1, 40):
+        for values in (rng.normal(size=n), rng.integers(0, 3, n).astype(float), np.round(rng.random(n), 1)):
+            assert aggregate.iqm({"task": values}) == float(stats.trim_mean(values, 0.25))
+    split = {"a": rng.normal(size=7), "b": rng.normal(size=10)}
+    assert aggregate.iqm(split) == float(stats.trim_mean(np.concatenate([split["a"], split["b"]]), 0.25))
