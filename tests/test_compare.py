@@ -18,8 +18,13 @@ def test_a_run_is_compared_with_its_setting_and_pixel_ppo(tmp_path):
     lines = text.splitlines()
     assert "MobileRobot-fixed" in lines[0] and "100,000 steps" in lines[0]
     assert lines[1].lstrip().startswith("this run (poar-split, seed 0)") and "0.80" in lines[1]
-    assert "poar-split_srl=constant, the same setting (3 seeds)" in lines[2] and "0.75 +- 0.06" in lines[2]
-    assert lines[3].lstrip().startswith("ppo-pixels (3 seeds)") and "1.00 +- 0.11" in lines[3]
+    assert "poar-split_srl=constant, the same setting (3 seeds)" in lines[2]
+    assert lines[3].lstrip().startswith("ppo-pixels (3 seeds)")
+    # three seeds: the IQM is their mean, inside its bootstrap interval, which lies within the seeds' range
+    for line, mean in ((lines[2], 0.75), (lines[3], 1.00)):
+        iqm, low, high = map(float, re.search(r"regret / pixel PPO\s+([\d.]+) \[([\d.]+), ([\d.]+)\]", line).groups())
+        assert iqm == pytest.approx(mean, abs=0.005) and low < iqm < high
+    assert "+-" not in "\n".join(lines[:4])
 
 
 def test_a_run_is_set_beside_both_tiers_with_intervals(tmp_path):

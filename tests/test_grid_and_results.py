@@ -4,6 +4,7 @@ import json
 import shlex
 
 import numpy as np
+from scipy import stats
 import pytest
 
 from poar_lite import method_config
@@ -83,6 +84,32 @@ def test_results_tables_normalise_by_pixel_ppo(tmp_path):
     gap = pixel.summary["expert_return"] - returns
     assert pixel.regret() == pytest.approx(np.sum((gap[1:] + gap[:-1]) / 2 * np.diff(steps)))
     assert "| ppo-gt | 1 |" in markdown(list(rows.values()))
+
+
+def test_results_tables_give_intervals_and_a_verdict_only_where_they_support_one():
+    """IQM and bootstrap intervals, not mean +- std; "lower" only where P(lower)'s interval excludes one half, and
+    starred below FEW_SEEDS seeds a side."""
+    from poar_lite.experiments.results import FEW_SEEDS, verdict
+
+    steps = np.arange(1, 11) * 100.0
+
+    def run(label, seed, level):  # a flat curve ``level`` below an expert at 1: regret level x 900 steps
+        summary = {"expert_return": 1.0, "eval_return_mean": 1.0 - level, "steps": 1000}
+        return Run("e", label, seed, summary, steps, np.full(10, 1.0 - level), None)
+
+    many = range(FEW_SEEDS + 5)
+    runs = [run("ref", s, 1.0 + 0.01 * s) for s in many] + [run("fast", s, 0.5 + 0.01 * s) for s in many]
+    runs += [run("same", s, 1.0 + 0.01 * s) for s in many] + [run("few", s, 0.5) for s in range(3)]
+    rows = {row["label"]: row for row in table(runs, "e", ["ref", "fast", "same", "few"], reference="ref", reps=200)}
+    ref_mean = np.mean([1.0 + 0.01 * s for s in many])
+    assert rows["fast"]["regret"] == pytest.approx(stats.trim_mean([(0.5 + 0.01 * s) / ref_mean for s in many], 0.25))
+    low, high = rows["fast"]["regret_ci"]
+    assert low < rows["fast"]["regret"] < high
+    assert rows["fast"]["p_better"] == 1.0 and verdict(rows["fast"]) == "lower"
+    assert rows["same"]["p_better"] == pytest.approx(0.5) and verdict(rows["same"]) == "not told apart"
+    assert verdict(rows["few"]) == "lower*" and verdict(rows["ref"]) == "-"
+    text = markdown(list(rows.values()))
+    assert "+-" not in text and "| lower |" in text and "a hint, not a finding" in text
 
 
 def test_mean_curve_bands():

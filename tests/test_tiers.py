@@ -1,5 +1,7 @@
 """The tuned tier: the sweep's specs, its table and pick, the headline rows at equal samples and equal wall-clock
 (``experiments/sweep.py``, ``experiments/tiers.py``), on made-up runs whose regrets are known."""
+import functools
+
 import numpy as np
 import pytest
 
@@ -106,7 +108,9 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     assert "| tuned | tuned | 10, 10 |" in tiers.tier_markdown(list(rows.values()))
 
 
+@functools.lru_cache(maxsize=1)
 def _stored_runs():
+    """data/results, read once for every test of this file that checks a stored pick."""
     from poar_lite.experiments.results import load_runs
 
     return load_runs()

@@ -49,7 +49,7 @@ def _setting_of(folder: Path) -> dict | None:
 
 def comparison(run_dir: str | Path, root: str | Path = RESULTS) -> str:
     """A few lines: this run's regret / pixel PPO's and greedy return, beside the stored runs of the same setting
-    and of pixel PPO on the same env and budget (mean +- std over their seeds)."""
+    and of pixel PPO on the same env and budget (the IQM over their seeds with its 95% bootstrap interval)."""
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
     config = json.loads((run_dir / "config.json").read_text())["config"]
@@ -69,9 +69,13 @@ def comparison(run_dir: str | Path, root: str | Path = RESULTS) -> str:
 
     def row(name: str, regrets, greedy) -> str:
         regrets, greedy = np.asarray(regrets, float) / scale, np.asarray(greedy, float)
-        spread = (lambda x: f"{x.mean():6.2f} +- {x.std():.2f}") if len(regrets) > 1 else (lambda x: f"{x[0]:6.2f}")
-        greedy_text = f"{greedy.mean():6.1f} +- {greedy.std():.1f}" if len(greedy) > 1 else f"{greedy[0]:6.1f}"
-        return f"  {name:52s} regret / pixel PPO {spread(regrets)}   greedy return {greedy_text}"
+        def spread(x, digits):
+            if len(x) == 1:
+                return f"{x[0]:6.{digits}f}"
+            low, high = aggregate.stratified_bootstrap_ci({env: x})
+            return f"{aggregate.iqm({env: x}):6.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+        return f"  {name:52s} regret / pixel PPO {spread(regrets, 2)}   greedy return {spread(greedy, 1)}"
 
     own = summary["policy_regret"]  # over the run's whole curve, which is the budget
     where = Path(root).resolve() / env

@@ -106,34 +106,69 @@ def by_label(runs: list[Run], env: str, labels: list[str]):
 
 
 def table(runs: list[Run], env: str, labels: list[str], budget: int | None = None,
-          reference: str = "ppo-pixels") -> list[dict]:
-    """One row per label present: seeds, regret normalised by ``reference`` (mean +- std over seeds), final return.
+          reference: str = "ppo-pixels", reps: int = 2000) -> list[dict]:
+    """One row per label present: its seeds; its regrets normalised by the mean of ``reference``'s, as their
+    interquartile mean with a 95% bootstrap interval over seeds, and P(a run of it has lower regret than one of
+    ``reference``) with its interval (``poar_lite.aggregate``; NaN on the reference's own row); the final greedy
+    return's IQM and interval; the GTC of s. A spread over 3 seeds says little: the intervals say how little.
 
     ``budget``: integrate regret up to this many steps (default: each run's full length; give it when the runs
     compared have different lengths).
     """
-    ref = [run.regret(budget) for run in select(runs, env, reference)]
-    ref_mean = float(np.mean(ref)) if ref else math.nan
+    from .. import aggregate
+
+    ref = np.array([run.regret(budget) for run in select(runs, env, reference)])
+    ref_mean = float(np.mean(ref)) if len(ref) else math.nan
     rows = []
     for label, chosen in by_label(runs, env, labels):
         regrets = np.array([run.regret(budget) for run in chosen]) / ref_mean
         finals = np.array([run.summary["eval_return_mean"] for run in chosen])
         gtc = [run.summary["gtc_state"] for run in chosen if "gtc_state" in run.summary]
-        rows.append({"label": label, "seeds": len(chosen), "regret": float(regrets.mean()),
-                     "regret_std": float(regrets.std()), "final": float(finals.mean()), "final_std": float(finals.std()),
-                     "gtc": float(np.mean(gtc)) if gtc else math.nan,
-                     "steps": int(budget or max(run.summary["steps"] for run in chosen))})
+        row = {"label": label, "seeds": len(chosen), "regrets": regrets, "versus": reference, "versus_seeds": len(ref),
+               "regret": aggregate.iqm({env: regrets}),
+               "regret_ci": aggregate.stratified_bootstrap_ci({env: regrets}, reps=reps),
+               "p_better": math.nan, "p_ci": (math.nan, math.nan),
+               "final": aggregate.iqm({env: finals}), "final_ci": aggregate.stratified_bootstrap_ci({env: finals}, reps=reps),
+               "gtc": float(np.mean(gtc)) if gtc else math.nan,
+               "steps": int(budget or max(run.summary["steps"] for run in chosen))}
+        if label != reference and len(ref):
+            row["p_better"] = aggregate.probability_of_improvement({env: regrets}, {env: ref / ref_mean})
+            row["p_ci"] = aggregate.improvement_ci({env: regrets}, {env: ref / ref_mean}, reps=reps)
+        rows.append(row)
     return rows
 
 
+#: below this many seeds on either side a verdict is starred: a bootstrap over 3 runs has only 10 distinct resamples,
+#: so its interval is too narrow (an exact test of 3 runs against 3 cannot reach p < 0.05 at all)
+FEW_SEEDS = 5
+
+
+def verdict(row: dict) -> str:
+    """What a row's P(lower regret than its reference) supports: "lower" or "higher" where its 95% interval excludes
+    one half, else "not told apart" ("-" on the reference's own row); starred below ``FEW_SEEDS`` seeds a side."""
+    low, high = row["p_ci"]
+    if math.isnan(low):
+        return "-"
+    word = "lower" if low > 0.5 else "higher" if high < 0.5 else "not told apart"
+    return word + ("*" if min(row["seeds"], row["versus_seeds"]) < FEW_SEEDS else "")
+
+
 def markdown(rows: list[dict], title: str = "") -> str:
-    """A table as Markdown (what the README shows)."""
+    """A table as Markdown: IQM [95% CI] of regret and final return, P(lower regret than the reference) [95% CI]
+    and what it supports (``verdict``)."""
+    versus = rows[0]["versus"] if rows else "ppo-pixels"
     lines = [f"**{title}**", ""] if title else []
-    lines += ["| method | seeds | policy regret / pixel PPO | final greedy return | GTC of s |", "|---|---|---|---|---|"]
+    lines += [f"| method | seeds | regret / {versus}: IQM [95% CI] | P(lower than {versus}) [95% CI] | verdict | "
+              "final greedy return: IQM [95% CI] | GTC of s |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         gtc = "" if math.isnan(r["gtc"]) else f"{r['gtc']:.2f}"
-        lines.append(f"| {r['label']} | {r['seeds']} | {r['regret']:.3f} +- {r['regret_std']:.3f} | "
-                     f"{r['final']:.1f} +- {r['final_std']:.1f} | {gtc} |")
+        p = "-" if math.isnan(r["p_better"]) else f"{r['p_better']:.2f} [{r['p_ci'][0]:.2f}, {r['p_ci'][1]:.2f}]"
+        lines.append(f"| {r['label']} | {r['seeds']} | {r['regret']:.3f} [{r['regret_ci'][0]:.3f}, "
+                     f"{r['regret_ci'][1]:.3f}] | {p} | {verdict(r)} | {r['final']:.1f} [{r['final_ci'][0]:.1f}, "
+                     f"{r['final_ci'][1]:.1f}] | {gtc} |")
+    if any(verdict(r).endswith("*") for r in rows):
+        lines += ["", f"\\* fewer than {FEW_SEEDS} seeds on a side: a hint, not a finding (the interval over so few runs "
+                      "is too narrow)"]
     return "\n".join(lines)
 
 
