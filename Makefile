@@ -23,9 +23,11 @@ $(VENV)/.installed-test: $(VENV)/.installed
 
 # the setting the course recommends for this budget (POAR-split, optimizer 2's learning rate held constant), then
 # how it compares with the stored runs of data/results: pixel PPO's and the same setting's other seeds
+# POAR at its tuned setting: pixel PPO's tuned update (sweep.TUNED), the knobs sweep_poar picked (sweep.TUNED_POAR)
 run: $(VENV)/.installed  ## the main job: a short POAR training on MobileRobot (fixed target), into runs/main
 	$(BIN)/python -m poar_lite train --env poar_lite/MobileRobot-v0 --method poar-split --steps 100000 --seed 0 \
-	    --env-kwargs '{"random_target": false}' --config '{"srl_schedule": "constant"}' --run-dir runs/main --compare
+	    --env-kwargs '{"random_target": false}' --run-dir runs/main --compare \
+	    --config '{"n_epochs": 10, "n_minibatches": 8, "learning_rate": 0.001, "alpha": 1.0, "srl_schedule": "constant"}'
 
 tour: $(VENV)/.installed  ## experts and random policies on every env, pictures in runs/tour
 	$(BIN)/python -m poar_lite tour --out runs/tour

@@ -211,3 +211,22 @@ def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
     by_task = tiers.task_markdown(runs, [("paper", tiers.REFERENCE), ("tuned", versus)], versus, reps=50)
     cell = "10, 1.000 [0.9"
     assert by_task.count(cell) == 2 and ", 0.00 [0.00, 0.00]" in by_task and ", 0.50 [" in by_task
+
+
+def test_make_run_trains_poar_at_the_tuned_setting():
+    """The README's main job is POAR at pixel PPO's tuned update and the knobs sweep_poar picked: the Makefile's
+    ``run`` target must follow ``sweep.TUNED`` and ``sweep.TUNED_POAR`` when they change."""
+    import json
+    import re
+    import shlex
+    from pathlib import Path
+
+    makefile = (Path(__file__).resolve().parents[1] / "Makefile").read_text()
+    recipe = re.search(r"^run:.*\n((?:\t.*\n)+)", makefile, re.M).group(1).replace("\\\n", " ")
+    args = shlex.split(recipe)
+    config = json.loads(args[args.index("--config") + 1])
+    n_epochs, n_minibatches, learning_rate = sweep.pixel_update()
+    alpha, schedule = sweep.TUNED_POAR
+    assert args[args.index("--method") + 1] == "poar-split"
+    assert config == {"n_epochs": n_epochs, "n_minibatches": n_minibatches, "learning_rate": learning_rate,
+                      "alpha": alpha, "srl_schedule": schedule}

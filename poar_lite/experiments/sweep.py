@@ -193,7 +193,7 @@ TUNED: dict = {"ppo-gt": (10, 4, 3e-3), "ppo-pixels": (10, 8, 1e-3)}
 #: POAR's own knobs in ``sweep_poar``: (alpha, lr2 schedule); the paper's first
 POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
 #: POAR's knobs (alpha, lr2 schedule) that ``sweep_poar`` picked (None until it has; a test checks the pick)
-TUNED_POAR: tuple | None = None
+TUNED_POAR: tuple | None = (1.0, "constant")
 #: the decoupled PPO phase's lr that ``sweep_decoupled`` picked (None until it has; a test checks the pick)
 TUNED_DECOUPLED_LR: float | None = None
 #: further tuned rows that the headline reports: ``tuned_srl``'s (POAR's and decoupled's, on PPO's tuned update)
