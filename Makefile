@@ -21,9 +21,8 @@ $(VENV)/.installed-test: $(VENV)/.installed
 	$(PIP) -e ".[test]"
 	@touch $@
 
-# the setting the course recommends for this budget (POAR-split, optimizer 2's learning rate held constant), then
-# how it compares with the stored runs of data/results: pixel PPO's and the same setting's other seeds
-# POAR at its tuned setting: pixel PPO's tuned update (sweep.TUNED), the knobs sweep_poar picked (sweep.TUNED_POAR)
+# POAR at its tuned setting: pixel PPO's tuned update (sweep.TUNED), the knobs sweep_poar picked (sweep.TUNED_POAR);
+# then how it compares with the stored runs of data/results and with both tiers
 run: $(VENV)/.installed  ## the main job: a short POAR training on MobileRobot (fixed target), into runs/main
 	$(BIN)/python -m poar_lite train --env poar_lite/MobileRobot-v0 --method poar-split --steps 100000 --seed 0 \
 	    --env-kwargs '{"random_target": false}' --run-dir runs/main --compare \

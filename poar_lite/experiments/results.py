@@ -124,18 +124,24 @@ def table(runs: list[Run], env: str, labels: list[str], budget: int | None = Non
         regrets = np.array([run.regret(budget) for run in chosen]) / ref_mean
         finals = np.array([run.summary["eval_return_mean"] for run in chosen])
         gtc = [run.summary["gtc_state"] for run in chosen if "gtc_state" in run.summary]
-        row = {"label": label, "seeds": len(chosen), "regrets": regrets, "versus": reference, "versus_seeds": len(ref),
-               "regret": aggregate.iqm({env: regrets}),
+        row = {"label": label, "seeds": len(chosen), "regrets": regrets, "versus": reference,
+               "versus_seeds": len(ref), "regret": aggregate.iqm({env: regrets}),
                "regret_ci": aggregate.stratified_bootstrap_ci({env: regrets}, reps=reps),
-               "p_better": math.nan, "p_ci": (math.nan, math.nan),
-               "final": aggregate.iqm({env: finals}), "final_ci": aggregate.stratified_bootstrap_ci({env: finals}, reps=reps),
+               "p_better": math.nan, "p_ci": (math.nan, math.nan), "final": aggregate.iqm({env: finals}),
+               "final_ci": aggregate.stratified_bootstrap_ci({env: finals}, reps=reps),
                "gtc": float(np.mean(gtc)) if gtc else math.nan,
                "steps": int(budget or max(run.summary["steps"] for run in chosen))}
         if label != reference and len(ref):
-            row["p_better"] = aggregate.probability_of_improvement({env: regrets}, {env: ref / ref_mean})
-            row["p_ci"] = aggregate.improvement_ci({env: regrets}, {env: ref / ref_mean}, reps=reps)
+            peer = {env: ref / ref_mean}
+            row["p_better"] = aggregate.probability_of_improvement({env: regrets}, peer)
+            row["p_ci"] = aggregate.improvement_ci({env: regrets}, peer, reps=reps)
         rows.append(row)
     return rows
+
+
+def interval(value: float, ci: tuple, digits: int = 3) -> str:
+    """An estimate with its interval as the course prints it: ``0.753 [0.671, 0.799]``."""
+    return f"{value:.{digits}f} [{ci[0]:.{digits}f}, {ci[1]:.{digits}f}]"
 
 
 #: below this many seeds on either side a verdict is starred: a bootstrap over 3 runs has only 10 distinct resamples,
@@ -162,10 +168,9 @@ def markdown(rows: list[dict], title: str = "") -> str:
               "final greedy return: IQM [95% CI] | GTC of s |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         gtc = "" if math.isnan(r["gtc"]) else f"{r['gtc']:.2f}"
-        p = "-" if math.isnan(r["p_better"]) else f"{r['p_better']:.2f} [{r['p_ci'][0]:.2f}, {r['p_ci'][1]:.2f}]"
-        lines.append(f"| {r['label']} | {r['seeds']} | {r['regret']:.3f} [{r['regret_ci'][0]:.3f}, "
-                     f"{r['regret_ci'][1]:.3f}] | {p} | {verdict(r)} | {r['final']:.1f} [{r['final_ci'][0]:.1f}, "
-                     f"{r['final_ci'][1]:.1f}] | {gtc} |")
+        p = "-" if math.isnan(r["p_better"]) else interval(r["p_better"], r["p_ci"], 2)
+        lines.append(f"| {r['label']} | {r['seeds']} | {interval(r['regret'], r['regret_ci'])} | {p} | {verdict(r)} | "
+                     f"{interval(r['final'], r['final_ci'], 1)} | {gtc} |")
     if any(verdict(r).endswith("*") for r in rows):
         lines += ["", f"\\* fewer than {FEW_SEEDS} seeds on a side: a hint, not a finding (the interval over so few runs "
                       "is too narrow)"]

@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import aggregate
 from ..bench.update_cost import cost_of
-from .results import RESULTS, Run, select
+from .results import RESULTS, Run, interval, select
 from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, POAR_KNOBS, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE,
                     TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, pixel_update, poar_knob, srl_label,
                     update_label)
@@ -119,8 +119,8 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
               "|---|---|---|---|---|"]
     for r in rows:
         seeds = ", ".join(str(n) for n in r.seeds.values())
-        lines.append(f"| {r.tier} | {r.label} | {seeds} | {r.iqm:.3f} [{r.iqm_ci[0]:.3f}, {r.iqm_ci[1]:.3f}] | "
-                     f"{r.p_better:.2f} [{r.p_ci[0]:.2f}, {r.p_ci[1]:.2f}] |")
+        lines.append(f"| {r.tier} | {r.label} | {seeds} | {interval(r.iqm, r.iqm_ci)} | "
+                     f"{interval(r.p_better, r.p_ci, 2)} |")
     return "\n".join(lines)
 
 
@@ -136,8 +136,8 @@ def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, tit
         cells = []
         for task in tasks:
             r = per_task[task].get(label)
-            cells.append("-" if r is None else f"{r.seeds[task]}, {r.iqm:.3f} [{r.iqm_ci[0]:.3f}, {r.iqm_ci[1]:.3f}], "
-                                               f"{r.p_better:.2f} [{r.p_ci[0]:.2f}, {r.p_ci[1]:.2f}]")
+            cells.append("-" if r is None else f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, "
+                                               f"{interval(r.p_better, r.p_ci, 2)}")
         if any(cell != "-" for cell in cells):
             lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
