@@ -169,3 +169,58 @@ def test_grid_list_scales_estimates_by_what_a_family_took(tmp_path, capsys):
     assert main(["--list", "--experiment", "sweep_poar", "--out", str(tmp_path)]) == 0
     line = next(row for row in capsys.readouterr().out.splitlines() if other.key in row)
     assert line.startswith("todo") and f"~{3 * other.cost / 60:.0f} min (estimated x3.0 as poar's" in line
+
+
+_SLEEPING_GRID = """
+import dataclasses, os, sys, time
+from pathlib import Path
+from poar_lite.experiments.grid import Grid, run_grid
+from poar_lite.experiments.spec import RunSpec
+
+@dataclasses.dataclass
+class SleepingGrid(Grid):  # each run writes its worker's pid, then takes a long time
+    def run(self, spec):
+        (self.out / f"pid{spec.seed}").write_text(str(os.getpid()))
+        time.sleep(120)
+
+out = Path(sys.argv[1])
+specs = [RunSpec("MobileRobot-fixed", "ppo-gt", seed, 96, "", (), experiment="test") for seed in (0, 1)]
+run_grid(specs, SleepingGrid(out=out, runs=out / "runs", command="test"), jobs=2, progress_bar=False)
+"""
+
+
+def test_killing_the_grid_stops_its_workers(tmp_path):
+    """``kill`` on the grid stops its worker processes too: orphans would train on and collide with the next grid."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    stderr = tmp_path / "stderr.txt"  # a file, not a pipe: orphaned workers would hold a pipe open
+    with stderr.open("w") as err:
+        grid = subprocess.Popen([sys.executable, "-c", _SLEEPING_GRID, str(tmp_path)], stderr=err)
+    pid_files = [tmp_path / f"pid{seed}" for seed in (0, 1)]
+    deadline = time.monotonic() + 60
+    while not all(path.exists() and path.read_text() for path in pid_files):
+        assert grid.poll() is None and time.monotonic() < deadline, stderr.read_text()
+        time.sleep(0.2)
+    workers = [int(path.read_text()) for path in pid_files]
+    grid.send_signal(signal.SIGTERM)
+    grid.wait(timeout=30)
+
+    def alive(pid):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        return True
+
+    deadline = time.monotonic() + 20
+    while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    orphans = [pid for pid in workers if alive(pid)]
+    for pid in orphans:  # do not leave them sleeping behind a failed test
+        os.kill(pid, signal.SIGKILL)
+    assert not orphans
+    assert "KeyboardInterrupt: signal 15" in stderr.read_text()

@@ -26,10 +26,13 @@ import os
 import platform
 import shlex
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -141,6 +144,25 @@ def _run_in_worker(grid: Grid, spec: RunSpec) -> tuple[RunSpec, dict | None, str
         return spec, None, f"{type(err).__name__}: {err}"
 
 
+@contextmanager
+def stop_on_sigterm():
+    """Within it, ``kill`` (SIGTERM) stops the grid as Ctrl-C does. Why: joblib stops its worker processes when the
+    grid is interrupted, but not when the grid is killed; they would then train on, orphaned, and collide with the
+    next grid's runs in the same folders. (A run resumes from its last checkpoint either way.)"""
+    if threading.current_thread() is not threading.main_thread():  # only the main thread may set handlers
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def run_grid(specs: list[RunSpec], grid: Grid, jobs: int = 2, progress_bar: bool = True, backend: str = "local",
              address: str | None = None) -> list[tuple]:
     """Train every spec without a finished result, ``jobs`` at a time (``cluster.py``: on local processes or a Dask
@@ -157,7 +179,7 @@ def run_grid(specs: list[RunSpec], grid: Grid, jobs: int = 2, progress_bar: bool
     # absolute folders: a worker process need not share this one's working folder
     grid = dataclasses.replace(grid, out=grid.out.resolve(), runs=grid.runs.resolve())
     rows = []
-    with parallel_backend(backend, jobs, address) as options, \
+    with stop_on_sigterm(), parallel_backend(backend, jobs, address) as options, \
             tqdm(total=len(pending), desc="grid", unit="run", disable=not progress_bar) as bar:
         jobs_iter = Parallel(**options)(delayed(_run_in_worker)(grid, spec) for spec in pending)
         for spec, summary, error in jobs_iter:
@@ -226,7 +248,12 @@ def main(argv=None) -> int:
             print(f"{what}: {len(chosen)} runs, ~{total / 3600:.1f} h of one core, "
                   f"~{total / 3600 / args.jobs:.1f} h with --jobs {args.jobs}")
         return 0
-    rows = run_grid(specs, grid, jobs=args.jobs, backend=args.backend, address=args.address)
+    try:
+        rows = run_grid(specs, grid, jobs=args.jobs, backend=args.backend, address=args.address)
+    except KeyboardInterrupt:
+        print("grid stopped: finished runs are in their results folder; the same command resumes the others from "
+              "their last checkpoints", file=sys.stderr)
+        return 130
     return 1 if any(error for _, _, error in rows) else 0
 
 
