@@ -173,6 +173,8 @@ def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
     assert label_of(poar, 1.0, "constant") == "poar-split_e10m8_lr0.001_a1_constant"
     assert {spec.label for spec in sweep.sweep_poar()} == {label_of(poar, *knob) for knob in grid}
     assert {spec.label for spec in sweep.sweep_decoupled()} == {decoupled_label(decoupled, *lr) for lr in lrs}
+    # pixel PPO's lr, ground truth's, and two steps below them (the lowest won each time)
+    assert [lr for lr, in lrs] == [1e-4, 2.5e-4, 1e-3, 3e-3]
     versus = tiers.versus_label()
     levels = {versus: 0.4, label_of(poar, *grid[0]): 0.6, label_of(poar, *grid[1]): 0.2}
     # the paper's knob ran beside a heavier load: twice the wall time for the same computation

@@ -127,12 +127,18 @@ def sweep_poar(seeds=None) -> list[RunSpec]:
             for alpha, schedule in POAR_KNOBS for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
 
 
+def decoupled_lrs() -> list[float]:
+    """The PPO-phase learning rates ``sweep_decoupled`` tries, lowest first: pixel PPO's tuned one; ground truth's,
+    since the heads learn on a frozen state vector as ground truth's do; then, as the lowest won each time, the
+    paper's and 1e-4 below it, so that the grid's edge does not cut the pick off."""
+    return sorted({1e-4, PAPER_UPDATE[2], pixel_update()[2], TUNED["ppo-gt"][2]})
+
+
 def sweep_decoupled(seeds=None) -> list[RunSpec]:
-    """The decoupled baseline (split) on pixel PPO's tuned shape, over its PPO phase's learning rate: its heads
-    learn on a frozen state vector, as ground truth's do, so ground truth's tuned lr is the other candidate."""
-    lrs = sorted({pixel_update()[2], TUNED["ppo-gt"][2]})
+    """The decoupled baseline (split) on pixel PPO's tuned shape, over its PPO phase's learning rate
+    (``decoupled_lrs``)."""
     return [_decoupled_spec("sweep_decoupled", env, "decoupled-split", seed, lr)
-            for lr in lrs for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
+            for lr in decoupled_lrs() for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
 
 
 def tuned_srl(seeds=None) -> list[RunSpec]:
@@ -195,6 +201,6 @@ POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
 #: POAR's knobs (alpha, lr2 schedule) that ``sweep_poar`` picked (None until it has; a test checks the pick)
 TUNED_POAR: tuple | None = (1.0, "constant")
 #: the decoupled PPO phase's lr that ``sweep_decoupled`` picked (None until it has; a test checks the pick)
-TUNED_DECOUPLED_LR: float | None = None
+TUNED_DECOUPLED_LR: float | None = 2.5e-4
 #: further tuned rows that the headline reports: ``tuned_srl``'s (POAR's and decoupled's, on PPO's tuned update)
 TUNED_LABELS: tuple = tuple(dict.fromkeys(spec.label for spec in tuned_srl(seeds=TUNED_SEEDS[:1])))
