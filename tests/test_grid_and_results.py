@@ -1,7 +1,12 @@
 """The experiment runner (experiments/grid.py, experiments/paper.py) and the results reader (experiments/results.py),
 on tiny runs."""
 import json
+import os
 import shlex
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 from scipy import stats
@@ -191,12 +196,6 @@ run_grid(specs, SleepingGrid(out=out, runs=out / "runs", command="test"), jobs=2
 
 def test_killing_the_grid_stops_its_workers(tmp_path):
     """``kill`` on the grid stops its worker processes too: orphans would train on and collide with the next grid."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
     stderr = tmp_path / "stderr.txt"  # a file, not a pipe: orphaned workers would hold a pipe open
     with stderr.open("w") as err:
         grid = subprocess.Popen([sys.executable, "-c", _SLEEPING_GRID, str(tmp_path)], stderr=err)
