@@ -36,6 +36,10 @@ class DecoupledConfig(SRLConfig, PPOConfig):
     pretrain_reconstruct_every: int = 1
     """decode every k-th frame of an SRL batch (POAR's ``reconstruct_every``; the decoder is most of the stage's
     time, and 2 keeps the loss an unbiased estimate of the same one; 1, the original's, decodes all)"""
+    normalize_states: bool = False
+    """standardise each coordinate of the frozen state by its mean and std over the pretraining frames, clipped at
+    +-10, before PPO's heads (S-RL Toolbox, whose baseline this is, normalises SRL states for RL, with a running
+    mean and std). False: the raw state, as the paper tier's runs have it"""
 
     def __post_init__(self):
         super().__post_init__()  # SRLConfig's (the layout sets state_dim), then PPOConfig's
@@ -45,16 +49,41 @@ class DecoupledConfig(SRLConfig, PPOConfig):
             check_positive_int(f"DecoupledConfig.{name}", getattr(self, name))
 
 
-class FrozenEncoder(torch.nn.Module):
-    """phi without gradients: ``(B, *obs_shape) -> (B, D)``, computed under ``no_grad``."""
+#: how far a standardised state coordinate may go (VecNormalize's default clip, which S-RL Toolbox used)
+STATE_CLIP = 10.0
+#: every k-th pretraining frame serves the states' mean and std: neighbouring frames are nearly alike
+STATISTICS_STRIDE = 5
 
-    def __init__(self, encoder: torch.nn.Module):
+
+class FrozenEncoder(torch.nn.Module):
+    """phi without gradients: ``(B, *obs_shape) -> (B, D)``, computed under ``no_grad``.
+
+    With ``state_dim`` given, the states are standardised, ``clip((s - mean) / std, -10, 10)``, by the statistics
+    that ``set_statistics`` stores (buffers, so a checkpoint keeps them); until then mean 0 and std 1.
+    """
+
+    def __init__(self, encoder: torch.nn.Module, state_dim: int | None = None):
         super().__init__()
         self.encoder = encoder.requires_grad_(False)
+        self.normalize = state_dim is not None
+        if self.normalize:
+            self.register_buffer("state_mean", torch.zeros(state_dim))
+            self.register_buffer("state_std", torch.ones(state_dim))
+
+    @torch.no_grad()
+    def set_statistics(self, states: torch.Tensor) -> None:
+        """Store the mean and std ``(D,)`` of ``states`` ``(N, D)`` (std floored at 1e-4: a constant coordinate
+        must not blow up)."""
+        states = torch.as_tensor(states, dtype=torch.float32)
+        self.state_mean.copy_(states.mean(0))
+        self.state_std.copy_(states.std(0).clamp_min(1e-4))
 
     def forward(self, obs):
         with torch.no_grad():
-            return self.encoder(obs)
+            states = self.encoder(obs)
+            if self.normalize:
+                states = ((states - self.state_mean) / self.state_std).clamp(-STATE_CLIP, STATE_CLIP)
+            return states
 
 
 class Decoupled(PPO):
@@ -67,7 +96,7 @@ class Decoupled(PPO):
         """The SRL model, PPO's heads on its frozen phi, and an optimizer for the heads alone."""
         cfg = self.config
         self.srl = SRLModel.from_config(self.envs.single_observation_space, self.envs.single_action_space, cfg)
-        self.agent = ActorCritic(FrozenEncoder(self.srl.encoder),
+        self.agent = ActorCritic(FrozenEncoder(self.srl.encoder, cfg.state_dim if cfg.normalize_states else None),
                                  *state_heads(cfg.state_dim, self.envs.single_action_space.n, cfg.head_hidden))
         use_precision(self.srl, cfg.precision)
         heads = list(self.agent.policy_head.parameters()) + list(self.agent.value_head.parameters())
@@ -87,6 +116,8 @@ class Decoupled(PPO):
                             lr=cfg.pretrain_learning_rate, seed=cfg.seed, progress_bar=progress_bar,
                             reconstruct_every=cfg.pretrain_reconstruct_every)
         self.srl.encoder.requires_grad_(False)
+        if cfg.normalize_states:
+            self.agent.encoder.set_statistics(self.srl.predict_states(data.obs[::STATISTICS_STRIDE]))
         self.pretrained = True
         self.pretrain_history = {name: [float(v) for v in values] for name, values in history.items()}
         return self.pretrain_history

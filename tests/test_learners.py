@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 import torch
 
-from poar_lite import METHODS, POAR, PPO, Decoupled, DecoupledConfig, POARConfig, PPOConfig, make_model
+from poar_lite import METHODS, POAR, PPO, Decoupled, DecoupledConfig, POARConfig, PPOConfig, decoupled, make_model
 from poar_lite.envs.mobile_robot import MobileRobotEnv
+from poar_lite.srl_training import collect_random_transitions
 
 
 def method_overrides(method, small, small_poar, small_decoupled):
@@ -68,6 +69,35 @@ def test_the_decoupled_encoder_does_not_change_during_ppo(env_id, small_decouple
     assert loaded.pretrained and not any(p.requires_grad for p in loaded.srl.encoder.parameters())
     for name, value in loaded.srl.encoder.state_dict().items():
         assert torch.equal(value, pretrained[name]), name
+
+
+def test_standardised_decoupled_states_come_from_the_pretraining_frames(env_id, small_decoupled, tmp_path,
+                                                                         monkeypatch):
+    """``normalize_states``: PPO's heads see clip((phi(o) - mean) / std, -10, 10), mean and std over every
+    ``STATISTICS_STRIDE``-th pretraining frame, kept by a checkpoint; without it, the raw state and no new buffers
+    (the paper tier's checkpoints still load)."""
+    collected = {}
+
+    def spy(*args, **kwargs):
+        collected["data"] = collect_random_transitions(*args, **kwargs)
+        return collected["data"]
+
+    model = Decoupled(env_id, DecoupledConfig(**small_decoupled, normalize_states=True), run_dir=tmp_path)
+    monkeypatch.setattr("poar_lite.decoupled.collect_random_transitions", spy)
+    model.learn(model.config.batch_size)
+    raw = torch.as_tensor(model.srl.predict_states(collected["data"].obs[::decoupled.STATISTICS_STRIDE]))
+    mean, std = raw.mean(0), raw.std(0)
+    frames = model.next_obs.clone()
+    with torch.no_grad():
+        by_hand = ((model.srl.encoder(frames) - mean) / std).clamp(-10, 10)
+        torch.testing.assert_close(model.agent.encoder(frames), by_hand)
+        standardised = model.agent.encoder(torch.as_tensor(collected["data"].obs[::decoupled.STATISTICS_STRIDE]))
+    torch.testing.assert_close(standardised.mean(0), torch.zeros(model.config.state_dim), atol=1e-4, rtol=0)
+    loaded = Decoupled.load(tmp_path)
+    with torch.no_grad():
+        assert torch.equal(loaded.agent.encoder(frames), model.agent.encoder(frames))
+    plain = Decoupled(env_id, DecoupledConfig(**small_decoupled))
+    assert not any("state_mean" in key for key in plain.agent.state_dict())
 
 
 class CountingMobileRobot(MobileRobotEnv):

@@ -127,12 +127,11 @@ def test_the_stored_sweep_still_picks_the_tuned_settings(method):
 
 @pytest.mark.parametrize("method", ["poar-split", "decoupled-split"])
 def test_the_stored_srl_sweeps_still_pick_the_tuned_knobs(method):
-    """``sweep.TUNED_POAR`` / ``TUNED_DECOUPLED_LR`` are written down from their sweeps: a complete sweep in
+    """``sweep.TUNED_POAR`` / ``TUNED_DECOUPLED`` are written down from their sweeps: a complete sweep in
     data/results must still pick them, and a knob stays None only while its sweep is incomplete."""
     [(_, grid, label_of, *_)] = [found for found in tiers.srl_sweeps() if found[0] == method]
     rows = tiers.sweep_rows(_stored_runs(), method, grid, label_of=label_of, reference=tiers.versus_label())
-    lr = sweep.TUNED_DECOUPLED_LR
-    tuned = sweep.TUNED_POAR if method == "poar-split" else None if lr is None else (lr,)
+    tuned = sweep.TUNED_POAR if method == "poar-split" else sweep.TUNED_DECOUPLED
     if tuned is None:
         assert len(rows) < len(grid), f"the sweep of {method} is complete: write its pick into sweep.py"
     else:
@@ -143,15 +142,15 @@ def test_the_stored_srl_sweeps_still_pick_the_tuned_knobs(method):
 
 def test_tuned_srl_trains_each_picked_knob_on_the_reported_seeds(monkeypatch):
     monkeypatch.setattr(sweep, "TUNED_POAR", None)
-    monkeypatch.setattr(sweep, "TUNED_DECOUPLED_LR", None)
+    monkeypatch.setattr(sweep, "TUNED_DECOUPLED", None)
     assert sweep.tuned_srl() == []  # nothing before a sweep has picked
     monkeypatch.setattr(sweep, "TUNED_POAR", (1.0, "constant"))
-    monkeypatch.setattr(sweep, "TUNED_DECOUPLED_LR", 3e-3)
+    monkeypatch.setattr(sweep, "TUNED_DECOUPLED", (3e-3, True))
     specs = sweep.tuned_srl()
     assert len(specs) == 40 and {spec.seed for spec in specs} == set(sweep.TUNED_SEEDS)
     assert {spec.env for spec in specs} == set(sweep.SWEEP_ENVS)
     assert {spec.label for spec in specs} == {"poar-split_e10m8_lr0.001_a1_constant",
-                                              "decoupled-split_e10m8_lr0.003_rec2"}
+                                              "decoupled-split_e10m8_lr0.003_rec2_norm"}
     poar = next(spec for spec in specs if spec.method == "poar-split")
     assert dict(poar.config)["alpha"] == 1.0 and dict(poar.config)["srl_schedule"] == "constant"
     # the same folders as their sweep's runs: the sweep's seeds and the reported ones sit side by side
@@ -173,8 +172,11 @@ def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
     assert label_of(poar, 1.0, "constant") == "poar-split_e10m8_lr0.001_a1_constant"
     assert {spec.label for spec in sweep.sweep_poar()} == {label_of(poar, *knob) for knob in grid}
     assert {spec.label for spec in sweep.sweep_decoupled()} == {decoupled_label(decoupled, *lr) for lr in lrs}
-    # pixel PPO's lr, ground truth's, and two steps below them (the lowest won each time)
-    assert [lr for lr, in lrs] == [1e-4, 2.5e-4, 1e-3, 3e-3]
+    # the raw state at pixel PPO's lr, ground truth's, and two steps below them (the lowest won each time); then the
+    # standardised state at the raw state's pick and pixel PPO's lr
+    assert lrs == [(1e-4, False), (2.5e-4, False), (1e-3, False), (3e-3, False), (2.5e-4, True), (1e-3, True)]
+    assert decoupled_label(decoupled, 2.5e-4, True) == "decoupled-split_e10m8_lr0.00025_rec2_norm"
+    assert {dict(spec.config).get("normalize_states", False) for spec in sweep.sweep_decoupled()} == {False, True}
     versus = tiers.versus_label()
     levels = {versus: 0.4, label_of(poar, *grid[0]): 0.6, label_of(poar, *grid[1]): 0.2}
     # the paper's knob ran beside a heavier load: twice the wall time for the same computation

@@ -7,7 +7,8 @@ gradient steps per sample (the *update intensity*, epochs x minibatches) and wha
 * ``sweep_ppo_gt``: ground-truth PPO over every intensity and three learning rates (each run takes seconds);
 * ``sweep_ppo_pixels``: pixel PPO over a coarser set (each run takes minutes), the paper's setting among them;
 * ``sweep_poar`` / ``sweep_decoupled``: with PPO's tuned update carried over, only their own knobs
-  (POAR: alpha and the lr2 schedule; decoupled: its PPO phase's learning rate);
+  (POAR: alpha and the lr2 schedule; decoupled: its PPO phase's learning rate, and whether its frozen states are
+  standardised as S-RL Toolbox's are);
 * ``gt_bound``: tuned ground truth on the random target and the arm; ``after_poar``: notebook 11's methods.
 
 All on reaching (fixed target) and circling, 100k steps, on ``SWEEP_SEEDS``, which no table reports. The pick
@@ -15,7 +16,7 @@ All on reaching (fixed target) and circling, 100k steps, on ``SWEEP_SEEDS``, whi
 more epochs cost wall time: fewer, larger minibatches are far cheaper on a CPU than many small ones.
 The picked settings are written down in ``TUNED`` and the tests check that the sweep in ``data/results`` still picks
 them; the ``tuned`` experiment trains them on ``TUNED_SEEDS``, and ``tuned_srl`` POAR and the decoupled baseline at
-the knobs their sweeps picked (``TUNED_POAR``, ``TUNED_DECOUPLED_LR``).
+the knobs their sweeps picked (``TUNED_POAR``, ``TUNED_DECOUPLED``).
 """
 from __future__ import annotations
 
@@ -114,11 +115,16 @@ def _poar_spec(experiment, env, method, seed, alpha, schedule, update=None):
                         alpha=alpha, srl_schedule=schedule)
 
 
-def _decoupled_spec(experiment, env, method, seed, learning_rate):
+def decoupled_knob(normalize_states: bool) -> str:
+    return "rec2_norm" if normalize_states else "rec2"
+
+
+def _decoupled_spec(experiment, env, method, seed, learning_rate, normalize_states=False):
     update = (*pixel_update()[:2], learning_rate)
     # every second frame decoded in the offline stage: the stage is most of the baseline's time (see DecoupledConfig)
-    return _update_spec(experiment, env, method, seed, update, srl_label(method, update, "rec2"),
-                        pretrain_reconstruct_every=2)
+    config = {"pretrain_reconstruct_every": 2, **({"normalize_states": True} if normalize_states else {})}
+    return _update_spec(experiment, env, method, seed, update,
+                        srl_label(method, update, decoupled_knob(normalize_states)), **config)
 
 
 def sweep_poar(seeds=None) -> list[RunSpec]:
@@ -134,23 +140,32 @@ def decoupled_lrs() -> list[float]:
     return sorted({1e-4, PAPER_UPDATE[2], pixel_update()[2], TUNED["ppo-gt"][2]})
 
 
+def decoupled_knobs() -> list[tuple[float, bool]]:
+    """``sweep_decoupled``'s settings, ``(PPO-phase lr, standardised states)``: the raw state at each of
+    ``decoupled_lrs``; then the states standardised (``DecoupledConfig.normalize_states``, as S-RL Toolbox feeds
+    them to its RL), at the raw state's best lr (the paper's) and at pixel PPO's tuned one. The tuned tier's raw-state
+    runs failed on most reaching seeds while the state's coordinates spanned tens of units: the field's
+    normalisation had to be tried before the baseline is said to lose."""
+    return ([(lr, False) for lr in decoupled_lrs()]
+            + [(lr, True) for lr in sorted({PAPER_UPDATE[2], pixel_update()[2]})])
+
+
 def sweep_decoupled(seeds=None) -> list[RunSpec]:
-    """The decoupled baseline (split) on pixel PPO's tuned shape, over its PPO phase's learning rate
-    (``decoupled_lrs``)."""
-    return [_decoupled_spec("sweep_decoupled", env, "decoupled-split", seed, lr)
-            for lr in decoupled_lrs() for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
+    """The decoupled baseline (split) on pixel PPO's tuned shape, over its own knobs (``decoupled_knobs``)."""
+    return [_decoupled_spec("sweep_decoupled", env, "decoupled-split", seed, lr, normalize)
+            for lr, normalize in decoupled_knobs() for env in SWEEP_ENVS for seed in seeds or SWEEP_SEEDS]
 
 
 def tuned_srl(seeds=None) -> list[RunSpec]:
     """The headline's SRL rows on ``TUNED_SEEDS``, on pixel PPO's tuned update: POAR-split at the knobs its sweep
-    picked (``TUNED_POAR``) and the decoupled baseline at its picked PPO-phase lr (``TUNED_DECOUPLED_LR``); each
-    only once its sweep has picked."""
+    picked (``TUNED_POAR``) and the decoupled baseline at its picked knobs (``TUNED_DECOUPLED``); each only once
+    its sweep has picked."""
     specs = []
     if TUNED_POAR is not None:
         specs += [_poar_spec("tuned_srl", env, "poar-split", seed, *TUNED_POAR)
                   for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
-    if TUNED_DECOUPLED_LR is not None:
-        specs += [_decoupled_spec("tuned_srl", env, "decoupled-split", seed, TUNED_DECOUPLED_LR)
+    if TUNED_DECOUPLED is not None:
+        specs += [_decoupled_spec("tuned_srl", env, "decoupled-split", seed, *TUNED_DECOUPLED)
                   for env in SWEEP_ENVS for seed in seeds or TUNED_SEEDS]
     return specs
 
@@ -200,7 +215,8 @@ TUNED: dict = {"ppo-gt": (10, 4, 3e-3), "ppo-pixels": (10, 8, 1e-3)}
 POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
 #: POAR's knobs (alpha, lr2 schedule) that ``sweep_poar`` picked (None until it has; a test checks the pick)
 TUNED_POAR: tuple | None = (1.0, "constant")
-#: the decoupled PPO phase's lr that ``sweep_decoupled`` picked (None until it has; a test checks the pick)
-TUNED_DECOUPLED_LR: float | None = 2.5e-4
+#: the decoupled baseline's knobs (PPO-phase lr, standardised states) that ``sweep_decoupled`` picked (None until it
+#: has; a test checks the pick)
+TUNED_DECOUPLED: tuple | None = (2.5e-4, False)
 #: further tuned rows that the headline reports: ``tuned_srl``'s (POAR's and decoupled's, on PPO's tuned update)
 TUNED_LABELS: tuple = tuple(dict.fromkeys(spec.label for spec in tuned_srl(seeds=TUNED_SEEDS[:1])))

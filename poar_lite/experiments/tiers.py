@@ -25,8 +25,8 @@ from .. import aggregate
 from ..bench.update_cost import cost_of
 from .results import RESULTS, Run, interval, select
 from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, POAR_KNOBS, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE,
-                    TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, decoupled_lrs, pixel_update, poar_knob,
-                    srl_label, update_label)
+                    TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, decoupled_knob, decoupled_knobs, pixel_update,
+                    poar_knob, srl_label, update_label)
 
 #: every regret of both tiers is over paper-setting pixel PPO's, the paper tier's runs on ``TUNED_SEEDS``
 REFERENCE = update_label("ppo-pixels", *PAPER_UPDATE)
@@ -245,11 +245,11 @@ def srl_sweeps() -> list[tuple]:
     if "ppo-pixels" not in TUNED:
         return []
     update = pixel_update()
-    lrs = decoupled_lrs()
     return [("poar-split", POAR_KNOBS, lambda m, a, s: srl_label(m, update, poar_knob(a, s)), "alpha, lr2 schedule",
              lambda k: f"{k[0]:g}, {k[1]}"),
-            ("decoupled-split", [(lr,) for lr in lrs], lambda m, lr: srl_label(m, (*update[:2], lr), "rec2"),
-             "PPO phase lr1_0", lambda k: f"{k[0]:g}")]
+            ("decoupled-split", decoupled_knobs(),
+             lambda m, lr, norm: srl_label(m, (*update[:2], lr), decoupled_knob(norm)), "PPO phase lr1_0, states",
+             lambda k: f"{k[0]:g}, {'standardised' if k[1] else 'raw'}")]
 
 
 def plot_sweep(ax, rows: list[SweepRow], method: str, complete: bool = True):
