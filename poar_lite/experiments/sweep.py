@@ -217,6 +217,6 @@ POAR_KNOBS = [(1e-3, "original"), (1e-3, "constant"), (1.0, "constant")]
 TUNED_POAR: tuple | None = (1.0, "constant")
 #: the decoupled baseline's knobs (PPO-phase lr, standardised states) that ``sweep_decoupled`` picked (None until it
 #: has; a test checks the pick)
-TUNED_DECOUPLED: tuple | None = (2.5e-4, False)
+TUNED_DECOUPLED: tuple | None = (2.5e-4, True)
 #: further tuned rows that the headline reports: ``tuned_srl``'s (POAR's and decoupled's, on PPO's tuned update)
 TUNED_LABELS: tuple = tuple(dict.fromkeys(spec.label for spec in tuned_srl(seeds=TUNED_SEEDS[:1])))
