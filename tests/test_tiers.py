@@ -173,8 +173,9 @@ def test_srl_knob_sweeps_are_normalised_by_tuned_pixel_ppo(monkeypatch):
     assert {spec.label for spec in sweep.sweep_poar()} == {label_of(poar, *knob) for knob in grid}
     assert {spec.label for spec in sweep.sweep_decoupled()} == {decoupled_label(decoupled, *lr) for lr in lrs}
     # the raw state at pixel PPO's lr, ground truth's, and two steps below them (the lowest won each time); then the
-    # standardised state at the raw state's pick and pixel PPO's lr
-    assert lrs == [(1e-4, False), (2.5e-4, False), (1e-3, False), (3e-3, False), (2.5e-4, True), (1e-3, True)]
+    # standardised state at the raw state's pick, pixel PPO's lr and, as the lower won, 1e-4
+    assert lrs == [(1e-4, False), (2.5e-4, False), (1e-3, False), (3e-3, False), (1e-4, True), (2.5e-4, True),
+                   (1e-3, True)]
     assert decoupled_label(decoupled, 2.5e-4, True) == "decoupled-split_e10m8_lr0.00025_rec2_norm"
     assert {dict(spec.config).get("normalize_states", False) for spec in sweep.sweep_decoupled()} == {False, True}
     versus = tiers.versus_label()
