@@ -144,8 +144,8 @@ def decoupled_knobs() -> list[tuple[float, bool]]:
     """``sweep_decoupled``'s settings, ``(PPO-phase lr, standardised states)``: the raw state at each of
     ``decoupled_lrs``; then the states standardised (``DecoupledConfig.normalize_states``, as S-RL Toolbox feeds
     them to its RL), at the raw state's best lr (the paper's) and at pixel PPO's tuned one, then, as the lower won,
-    at 1e-4 below it. The tuned tier's raw-state runs failed on most reaching seeds while the state's coordinates
-    spanned tens of units: the field's normalisation had to be tried before the baseline is said to lose."""
+    at 1e-4 below it. Why the standardised state joined the sweep, with the runs that showed it: book/experiments.md,
+    the decoupled sweep."""
     return ([(lr, False) for lr in decoupled_lrs()]
             + [(lr, True) for lr in sorted({1e-4, PAPER_UPDATE[2], pixel_update()[2]})])
 
