@@ -211,11 +211,27 @@ def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
     assert (tmp_path / "tiers_profile.png").stat().st_size > 1000
     assert (tmp_path / "tiers_sweep.png").stat().st_size > 1000
     assert "Both tiers at equal samples" in text and f"| tuned | {versus} | 10, 10 |" in text
+    # at equal wall-clock task by task, every run takes the same time: W is the whole run, as at equal samples
+    by_clock = text.split("**Both tiers at equal wall-clock, task by task**")[1].split("**Where the time goes")[0]
+    assert by_clock.count("10, 1.000 [0.9") == 2 and f"| tuned | {versus} | 10, " in by_clock
     # task by task: tuned pixel PPO's own P(better) is one half; the paper's pixel PPO (0.5 + 0.01 seed against
     # 0.3 + 0.01 seed) loses every pairing, and its IQM over its own mean is 1 (seeds 3-6 of 0-9, symmetric)
     by_task = tiers.task_markdown(runs, [("paper", tiers.REFERENCE), ("tuned", versus)], versus, reps=50)
     cell = "10, 1.000 [0.9"
     assert by_task.count(cell) == 2 and ", 0.00 [0.00, 0.00]" in by_task and ", 0.50 [" in by_task
+
+
+def test_the_time_table_shows_a_stage_before_the_first_update():
+    """``time_markdown``: per task the median whole run and the median time to the first logged update's end, where
+    an offline stage (the decoupled baseline's) shows; a row with no runs on a task gets a dash there."""
+    plain = [_run(env, "ppo", seed, 0.3) for env in sweep.SWEEP_ENVS for seed in sweep.TUNED_SEEDS]
+    staged = [_run(sweep.SWEEP_ENVS[0], "decoupled", seed, 0.3) for seed in sweep.TUNED_SEEDS]
+    for seed, run in enumerate(staged):
+        run.seconds = run.seconds + 500.0 + 2 * seed  # 500-518 s of SRL before PPO's first update (median 509)
+    table = tiers.time_markdown(plain + staged, [("tuned", "ppo"), ("tuned", "decoupled")])
+    # 100 updates 1 s apart: the run ends at 100 s, its first update at 1 s; the staged one 509 s later
+    assert "| tuned | ppo | 10, 100, 1 | 10, 100, 1 |" in table
+    assert "| tuned | decoupled | 10, 609, 510 | - |" in table
 
 
 def test_make_run_trains_poar_at_the_tuned_setting():

@@ -125,10 +125,11 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
 
 
 def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, title: str = "",
-                  tasks=SWEEP_ENVS, reps: int = 2000) -> str:
-    """``tier_rows`` at equal samples task by task, in one table: per task, the IQM regret [95% CI] and P(better
-    than ``versus``) [95% CI], with the seeds behind them."""
-    per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), reps=reps)} for task in tasks}
+                  tasks=SWEEP_ENVS, reps: int = 2000, seconds=None) -> str:
+    """``tier_rows`` task by task, in one table: per task, the IQM regret [95% CI] and P(better than ``versus``)
+    [95% CI], with the seeds behind them. ``seconds``: ``{task: W}`` at equal wall-clock; None: at equal samples."""
+    per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), seconds=seconds, reps=reps)}
+                for task in tasks}
     lines = [f"**{title}**", ""] if title else []
     lines += ["| tier | method | " + " | ".join(f"{task}: seeds, IQM [95% CI], P(better) [95% CI]" for task in tasks)
               + " |", "|---|---|" + "---|" * len(tasks)]
@@ -138,6 +139,24 @@ def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, tit
             r = per_task[task].get(label)
             cells.append("-" if r is None else f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, "
                                                f"{interval(r.p_better, r.p_ci, 2)}")
+        if any(cell != "-" for cell in cells):
+            lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def time_markdown(runs: list[Run], rows: list[tuple[str, str]], title: str = "", tasks=SWEEP_ENVS) -> str:
+    """Where each row's wall time goes, per task: the median seconds of a whole run and the median seconds until its
+    first logged update had ended (one rollout and one update for PPO; the decoupled baseline's offline stage, its
+    random episodes and SRL steps, comes before that), over ``TUNED_SEEDS``."""
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| tier | method | " + " | ".join(f"{task}: seeds, run, to the first update's end (s)" for task in tasks)
+              + " |", "|---|---|" + "---|" * len(tasks)]
+    for tier, label in rows:
+        cells = []
+        for task in tasks:
+            chosen = [run for run in _runs(runs, task, label, TUNED_SEEDS) if run.seconds is not None]
+            cells.append(f"{len(chosen)}, {np.median([run.seconds[-1] for run in chosen]):.0f}, "
+                         f"{np.median([run.seconds[0] for run in chosen]):.0f}" if chosen else "-")
         if any(cell != "-" for cell in cells):
             lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -343,6 +362,9 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
         when = ", ".join(f"{task} {value:.0f} s" for task, value in seconds.items())
         parts.append(tier_markdown(tier_rows(runs, timed, versus, seconds=seconds, reps=reps),
                                    f"Both tiers at equal wall-clock ({when})"))
+        parts.append(task_markdown(runs, timed, versus, "Both tiers at equal wall-clock, task by task", reps=reps,
+                                   seconds=seconds))
+        parts.append(time_markdown(runs, timed, "Where the time goes: median seconds per run, two runs side by side"))
         if figures is not None:
             parts.append(f"figure: {profile_figure(runs, rows, figures)}")
     if figures is not None and any(rows for _, _, rows in update_sweeps):
