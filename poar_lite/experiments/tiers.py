@@ -124,42 +124,43 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
     return "\n".join(lines)
 
 
+def per_task_markdown(rows: list[tuple[str, str]], column: str, cell, title: str = "", tasks=SWEEP_ENVS) -> str:
+    """A table with one column per task headed ``"<task>: <column>"``: ``cell(label, task)`` fills it (None: "-");
+    a row that has no cell on any task is left out."""
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| tier | method | " + " | ".join(f"{task}: {column}" for task in tasks) + " |",
+              "|---|---|" + "---|" * len(tasks)]
+    for tier, label in rows:
+        cells = [cell(label, task) for task in tasks]
+        if any(c is not None for c in cells):
+            lines.append(f"| {tier} | {label} | " + " | ".join("-" if c is None else c for c in cells) + " |")
+    return "\n".join(lines)
+
+
 def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, title: str = "",
                   tasks=SWEEP_ENVS, reps: int = 2000, seconds=None) -> str:
     """``tier_rows`` task by task, in one table: per task, the IQM regret [95% CI] and P(better than ``versus``)
     [95% CI], with the seeds behind them. ``seconds``: ``{task: W}`` at equal wall-clock; None: at equal samples."""
     per_task = {task: {r.label: r for r in tier_rows(runs, rows, versus, tasks=(task,), seconds=seconds, reps=reps)}
                 for task in tasks}
-    lines = [f"**{title}**", ""] if title else []
-    lines += ["| tier | method | " + " | ".join(f"{task}: seeds, IQM [95% CI], P(better) [95% CI]" for task in tasks)
-              + " |", "|---|---|" + "---|" * len(tasks)]
-    for tier, label in rows:
-        cells = []
-        for task in tasks:
-            r = per_task[task].get(label)
-            cells.append("-" if r is None else f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, "
-                                               f"{interval(r.p_better, r.p_ci, 2)}")
-        if any(cell != "-" for cell in cells):
-            lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+
+    def cell(label, task):
+        r = per_task[task].get(label)
+        return None if r is None else f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, {interval(r.p_better, r.p_ci, 2)}"
+
+    return per_task_markdown(rows, "seeds, IQM [95% CI], P(better) [95% CI]", cell, title, tasks)
 
 
 def time_markdown(runs: list[Run], rows: list[tuple[str, str]], title: str = "", tasks=SWEEP_ENVS) -> str:
     """Where each row's wall time goes, per task: the median seconds of a whole run and the median seconds until its
     first logged update had ended (one rollout and one update for PPO; the decoupled baseline's offline stage, its
     random episodes and SRL steps, comes before that), over ``TUNED_SEEDS``."""
-    lines = [f"**{title}**", ""] if title else []
-    lines += ["| tier | method | " + " | ".join(f"{task}: seeds, run, to the first update's end (s)" for task in tasks)
-              + " |", "|---|---|" + "---|" * len(tasks)]
-    for tier, label in rows:
-        cells = []
-        for task in tasks:
-            chosen = [run for run in _runs(runs, task, label, TUNED_SEEDS) if run.seconds is not None]
-            cells.append(f"{len(chosen)}, {np.median([run.seconds[-1] for run in chosen]):.0f}, "
-                         f"{np.median([run.seconds[0] for run in chosen]):.0f}" if chosen else "-")
-        if any(cell != "-" for cell in cells):
-            lines.append(f"| {tier} | {label} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    def cell(label, task):
+        chosen = [run for run in _runs(runs, task, label, TUNED_SEEDS) if run.seconds is not None]
+        return (f"{len(chosen)}, {np.median([run.seconds[-1] for run in chosen]):.0f}, "
+                f"{np.median([run.seconds[0] for run in chosen]):.0f}" if chosen else None)
+
+    return per_task_markdown(rows, "seeds, run, to the first update's end (s)", cell, title, tasks)
 
 
 # -- the sweep -----------------------------------------------------------------------------------------------------
