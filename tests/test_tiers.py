@@ -105,6 +105,11 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     # in 100 s the costlier run sees only its first 50k steps, where its gap is widest: its mean gap over that
     # time is 3/4 of its first level against the reference's 1/2 over its whole run, so 1.5 times the ratio
     assert timed["tuned"].iqm == pytest.approx(rows["tuned"].iqm * 1.5, rel=0.02)
+    # task by task at equal wall-clock: the same 1.5 times, not the equal-samples value
+    by_clock = tiers.task_markdown(runs, [("tuned", "tuned")], "tuned", tasks=sweep.SWEEP_ENVS[:1], reps=50,
+                                   seconds=budget)
+    assert f"| tuned | tuned | 10, {timed['tuned'].iqm:.3f} [" in by_clock
+    assert f"10, {rows['tuned'].iqm:.3f} [" not in by_clock
     assert "| tuned | tuned | 10, 10 |" in tiers.tier_markdown(list(rows.values()))
 
 
@@ -211,9 +216,7 @@ def test_report_writes_the_sweep_and_profile_figures(tmp_path, monkeypatch):
     assert (tmp_path / "tiers_profile.png").stat().st_size > 1000
     assert (tmp_path / "tiers_sweep.png").stat().st_size > 1000
     assert "Both tiers at equal samples" in text and f"| tuned | {versus} | 10, 10 |" in text
-    # at equal wall-clock task by task, every run takes the same time: W is the whole run, as at equal samples
-    by_clock = text.split("**Both tiers at equal wall-clock, task by task**")[1].split("**Where the time goes")[0]
-    assert by_clock.count("10, 1.000 [0.9") == 2 and f"| tuned | {versus} | 10, " in by_clock
+    assert "**Both tiers at equal wall-clock, task by task**" in text and "**Where the time goes" in text
     # task by task: tuned pixel PPO's own P(better) is one half; the paper's pixel PPO (0.5 + 0.01 seed against
     # 0.3 + 0.01 seed) loses every pairing, and its IQM over its own mean is 1 (seeds 3-6 of 0-9, symmetric)
     by_task = tiers.task_markdown(runs, [("paper", tiers.REFERENCE), ("tuned", versus)], versus, reps=50)
