@@ -323,6 +323,11 @@ def timed_rows(rows: list[tuple[str, str]]) -> list[tuple[str, str]]:
     return [(tier, label) for tier, label in rows if label not in PAPER_SRL_LABELS and not label.startswith("ppo-gt")]
 
 
+def wall_clock_budgets(runs: list[Run], timed: list[tuple[str, str]]) -> dict[str, float]:
+    """``{task: W}``: each task's equal wall-clock budget, taken over the ``timed`` rows (``timed_rows``)."""
+    return {task: wall_clock_budget(runs, task, [label for _, label in timed]) for task in SWEEP_ENVS}
+
+
 def versus_label() -> str | None:
     """Tuned pixel PPO's label, every headline row's peer (None until the sweep has picked it)."""
     return update_label("ppo-pixels", *TUNED["ppo-pixels"]) if "ppo-pixels" in TUNED else None
@@ -359,7 +364,7 @@ def report(runs: list[Run], figures=None, reps: int = 2000, root=None) -> str:
                                    versus="paper-update pixel PPO"))
         parts.append(task_markdown(runs, rows, versus, "Both tiers at equal samples, task by task", reps=reps))
         timed = timed_rows(rows)
-        seconds = {task: wall_clock_budget(runs, task, [label for _, label in timed]) for task in SWEEP_ENVS}
+        seconds = wall_clock_budgets(runs, timed)
         when = ", ".join(f"{task} {value:.0f} s" for task, value in seconds.items())
         parts.append(tier_markdown(tier_rows(runs, timed, versus, seconds=seconds, reps=reps),
                                    f"Both tiers at equal wall-clock ({when})"))
