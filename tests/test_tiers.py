@@ -113,6 +113,27 @@ def test_tier_rows_at_equal_samples_and_equal_wall_clock():
     assert "| tuned | tuned | 10, 10 |" in tiers.tier_markdown(list(rows.values()))
 
 
+def test_the_tier_tables_say_what_each_interval_supports():
+    """A verdict beside every P(better): "lower" or "higher" regret only where its interval excludes 0.5, starred
+    (with the footnote) where a side has fewer than 5 seeds."""
+    runs = []
+    for env in sweep.SWEEP_ENVS:
+        for seed in sweep.TUNED_SEEDS:
+            runs.append(_run(env, tiers.REFERENCE, seed, 0.5 + 0.01 * seed))
+            runs.append(_run(env, "tuned", seed, 0.2 + 0.01 * seed))
+            runs.append(_run(env, "same", seed, 0.2 + 0.01 * (9 - seed)))
+        runs += [_run(env, "few", seed, 0.1) for seed in sweep.TUNED_SEEDS[:3]]
+    labels = [("paper", tiers.REFERENCE), ("tuned", "same"), ("tuned", "few")]
+    rows = {r.label: r for r in tiers.tier_rows(runs, labels, versus="tuned", reps=200)}
+    assert (rows[tiers.REFERENCE].verdict, rows["same"].verdict, rows["few"].verdict) == (
+        "higher", "not told apart", "lower*")
+    pooled = tiers.tier_markdown(list(rows.values()))
+    assert "| 0.00 [0.00, 0.00] | higher |" in pooled and "| lower* |" in pooled and "a hint, not a finding" in pooled
+    by_task = tiers.task_markdown(runs, labels, "tuned", tasks=sweep.SWEEP_ENVS[:1], reps=200)
+    assert "0.50 [" in by_task and "], not told apart |" in by_task and "], lower* |" in by_task
+    assert "a hint" not in tiers.tier_markdown([rows[tiers.REFERENCE], rows["same"]])
+
+
 @functools.lru_cache(maxsize=1)
 def _stored_runs():
     """data/results, read once for every test of this file that checks a stored pick."""

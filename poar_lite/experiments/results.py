@@ -171,10 +171,15 @@ def markdown(rows: list[dict], title: str = "") -> str:
         p = "-" if math.isnan(r["p_better"]) else interval(r["p_better"], r["p_ci"], 2)
         lines.append(f"| {r['label']} | {r['seeds']} | {interval(r['regret'], r['regret_ci'])} | {p} | {verdict(r)} | "
                      f"{interval(r['final'], r['final_ci'], 1)} | {gtc} |")
-    if any(verdict(r).endswith("*") for r in rows):
-        lines += ["", f"\\* fewer than {FEW_SEEDS} seeds on a side: a hint, not a finding (the interval over so few runs "
-                      "is too narrow)"]
-    return "\n".join(lines)
+    return "\n".join(lines + few_seeds_note(verdict(r) for r in rows))
+
+
+def few_seeds_note(verdicts) -> list[str]:
+    """The footnote a table needs when one of its ``verdicts`` is starred (fewer than ``FEW_SEEDS`` seeds a side)."""
+    if not any(v.endswith("*") for v in verdicts):
+        return []
+    return ["", f"\\* fewer than {FEW_SEEDS} seeds on a side: a hint, not a finding (the interval over so few runs is "
+                "too narrow)"]
 
 
 def mean_curve(runs: list[Run], grid_points: int = 100, window: int = 5, budget: int | None = None):

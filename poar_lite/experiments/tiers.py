@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import aggregate
 from ..bench.update_cost import cost_of
-from .results import RESULTS, Run, interval, select
+from .results import RESULTS, Run, few_seeds_note, interval, select, verdict
 from .sweep import (GT_GRID, PAPER_UPDATE, PIXEL_GRID, POAR_KNOBS, SWEEP_ENVS, SWEEP_SEEDS, SWEEP_STEPS, TOLERANCE,
                     TUNED, TUNED_LABELS, TUNED_SEEDS, after_poar_labels, decoupled_knob, decoupled_knobs, pixel_update,
                     poar_knob, srl_label, update_label)
@@ -79,6 +79,14 @@ class TierRow:
     p_better: float
     """P(a run of this row has lower regret than one of tuned pixel PPO), averaged over tasks"""
     p_ci: tuple
+    versus_seeds: int = 0
+    """the peer's fewest seeds on a task"""
+
+    @property
+    def verdict(self) -> str:
+        """What P(better)'s interval supports: "lower" or "higher" regret than the peer where it excludes 0.5, else
+        "not told apart"; starred below ``results.FEW_SEEDS`` seeds on a side ("-" without a peer)."""
+        return verdict({"p_ci": self.p_ci, "seeds": min(self.seeds.values()), "versus_seeds": self.versus_seeds})
 
     @property
     def told_apart(self) -> bool:
@@ -109,19 +117,21 @@ def tier_rows(runs: list[Run], rows: list[tuple[str, str]], versus: str, tasks=S
         p, p_ci = (aggregate.probability_of_improvement(chosen, base),
                    aggregate.improvement_ci(chosen, base, reps=reps)) if base else (math.nan, (math.nan, math.nan))
         out.append(TierRow(label, tier, {task: len(v) for task, v in chosen.items()}, aggregate.iqm(chosen),
-                           aggregate.stratified_bootstrap_ci(chosen, reps=reps), p, p_ci))
+                           aggregate.stratified_bootstrap_ci(chosen, reps=reps), p, p_ci,
+                           min((len(v) for v in base.values()), default=0)))
     return out
 
 
 def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pixel PPO") -> str:
     lines = [f"**{title}**", ""] if title else []
-    lines += [f"| tier | method | seeds per task | IQM regret [95% CI] | P(better than {versus}) [95% CI] |",
-              "|---|---|---|---|---|"]
+    lines += [f"| tier | method | seeds per task | IQM regret [95% CI] | P(better than {versus}) [95% CI] | verdict |",
+              "|---|---|---|---|---|---|"]
     for r in rows:
         seeds = ", ".join(str(n) for n in r.seeds.values())
         lines.append(f"| {r.tier} | {r.label} | {seeds} | {interval(r.iqm, r.iqm_ci)} | "
-                     f"{interval(r.p_better, r.p_ci, 2)} |")
-    return "\n".join(lines)
+                     f"{interval(r.p_better, r.p_ci, 2)} | {r.verdict} |")
+    return "\n".join(lines + few_seeds_note(r.verdict for r in rows))
+
 
 
 def per_task_markdown(rows: list[tuple[str, str]], column: str, cell, title: str = "", tasks=SWEEP_ENVS) -> str:
@@ -146,9 +156,11 @@ def task_markdown(runs: list[Run], rows: list[tuple[str, str]], versus: str, tit
 
     def cell(label, task):
         r = per_task[task].get(label)
-        return None if r is None else f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, {interval(r.p_better, r.p_ci, 2)}"
+        return None if r is None else (f"{r.seeds[task]}, {interval(r.iqm, r.iqm_ci)}, "
+                                       f"{interval(r.p_better, r.p_ci, 2)}, {r.verdict}")
 
-    return per_task_markdown(rows, "seeds, IQM [95% CI], P(better) [95% CI]", cell, title, tasks)
+    table = per_task_markdown(rows, "seeds, IQM [95% CI], P(better) [95% CI], verdict", cell, title, tasks)
+    return "\n".join([table] + few_seeds_note(r.verdict for task in tasks for r in per_task[task].values()))
 
 
 def time_markdown(runs: list[Run], rows: list[tuple[str, str]], title: str = "", tasks=SWEEP_ENVS) -> str:
