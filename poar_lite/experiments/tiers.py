@@ -133,7 +133,6 @@ def tier_markdown(rows: list[TierRow], title: str = "", versus: str = "tuned pix
     return "\n".join(lines + few_seeds_note(r.verdict for r in rows))
 
 
-
 def per_task_markdown(rows: list[tuple[str, str]], column: str, cell, title: str = "", tasks=SWEEP_ENVS) -> str:
     """A table with one column per task headed ``"<task>: <column>"``: ``cell(label, task)`` fills it (None: "-");
     a row that has no cell on any task is left out."""
