@@ -92,7 +92,7 @@ class TierRow:
     def told_apart(self) -> bool:
         """Whether the interval of P(better) excludes 0.5, the only case in which the course says one is faster
         (False where there is no interval: no runs of the peer)."""
-        return not math.isnan(self.p_ci[0]) and not self.p_ci[0] <= 0.5 <= self.p_ci[1]
+        return self.verdict.rstrip("*") in ("lower", "higher")
 
 
 def tier_rows(runs: list[Run], rows: list[tuple[str, str]], versus: str, tasks=SWEEP_ENVS, seconds=None,
