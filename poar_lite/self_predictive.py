@@ -7,11 +7,13 @@ of the frame that really came, o_t+k. Both go through a projection g; the online
     L_self_predictive = mean over k = 1..K of  1 - cos( q(g(z_t+k)),  g_target(phi_target(o_t+k)) )
 
 The target encoder phi_target and projection g_target are exponential moving averages of phi and g, updated after
-each optimizer step, ``theta_target <- tau theta_target + (1 - tau) theta``, and get no gradient. Without that
-stop, the loss has a trivial minimum: map every frame to the same state, and every prediction is perfect. The
-moving-average target is what keeps it away (``target="online"`` removes it, to watch the states collapse; notebook
-11). Transitions that cross an episode reset end the rollout: a prediction k steps ahead counts only if none of
-the k transitions crossed one.
+each optimizer step, ``theta_target <- tau theta_target + (1 - tau) theta``, and get no gradient (``tau = 0`` keeps
+the stopped gradient and drops the average). With phi itself as the target, gradients on both sides
+(``target="online"``), the encoder can make its own targets easy to predict by letting the states say less. A
+constant state is ruled out here, as the projections are centred over the batch (a constant centres to zero, whose
+cosine is 0: a loss of 1, as for unrelated vectors), but the states can still crowd into a few directions: notebook
+11 measures that with the effective rank. Transitions that cross an episode reset end the rollout: a prediction k
+steps ahead counts only if none of the k transitions crossed one.
 
 On a split layout the prior reads and predicts its own slice of s, and the target encoder's output is cut to the
 same slice. It needs consecutive frames, so its K is at most the window the frames come in (POAR's ``srl_window``,
@@ -41,7 +43,8 @@ def cosine_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
 def centred(x: torch.Tensor) -> torch.Tensor:
     """``x`` minus its mean over every row (all axes but the last): the frames of one task look alike, so
     uncentred projections share one large common direction and every cosine is near 1 whatever the state holds
-    (what the batch normalisation in SPR's and BYOL's heads prevents)."""
+    (what the batch normalisation in SPR's and BYOL's heads prevents). Centring also rules out the bluntest
+    collapse: a state that is the same for every frame centres to zero."""
     return x - x.reshape(-1, x.shape[-1]).mean(0)
 
 
