@@ -111,3 +111,16 @@ def test_poar_with_drac_trains_and_keeps_the_rl_gradient_off_phi_at_alpha_zero(s
         assert all(p.grad is not None for p in model.agent.value_head.parameters())
     model.learn(small_poar["n_envs"] * small_poar["n_steps"])
     assert np.isfinite(model.history[-1]["losses/drac_policy"])
+
+
+@pytest.mark.parametrize("cls", [DrACPPO, DrACPOAR])
+def test_without_a_shift_drac_s_terms_vanish_so_they_read_the_rl_loss_s_own_frames(cls, small, small_poar):
+    """With shift_pad = 0 the "shifted" frames are the true ones: if DrAC's terms read the frames of the rows that
+    the RL loss is computed on (POAR gathers its minibatch from windows), G_pi and G_V are 0."""
+    config = (AugmentedPPOConfig(**{**small, "shift_pad": 0}) if cls is DrACPPO
+              else AugmentedPOARConfig(**{**small_poar, "shift_pad": 0}))
+    model = cls("poar_lite/MobileRobot-v0", config).learn(config.batch_size)
+    # both passes of phi see the same frames, so the terms come out exactly 0 on this CPU (the tolerance leaves room
+    # for another CPU's float order); reading other rows' frames gives terms orders of magnitude above it
+    assert model.history[-1]["losses/drac_policy"] == pytest.approx(0, abs=1e-10)
+    assert model.history[-1]["losses/drac_value"] == pytest.approx(0, abs=1e-8)
