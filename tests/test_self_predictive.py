@@ -70,10 +70,15 @@ def test_the_moving_average_target_gets_no_gradient_and_moves_by_tau():
     assert all(p.grad is None for p in spr.target_encoder.parameters())
     assert encoder.weight.grad is not None and spr.projection[0].weight.grad is not None
     before = spr.target_encoder.weight.detach().clone()
+    before_g = spr.target_projection[0].weight.detach().clone()
     with torch.no_grad():
         encoder.weight.add_(1.0)
+        spr.projection[0].weight.add_(1.0)
     spr.update_target()
     torch.testing.assert_close(spr.target_encoder.weight, 0.9 * before + 0.1 * encoder.weight.detach())
+    # the target projection g_target trails g the same way
+    g, g_target = spr.projection[0].weight.detach(), spr.target_projection[0].weight
+    torch.testing.assert_close(g_target, 0.9 * before_g + 0.1 * g)
     target, online = torch.nn.Linear(2, 2), torch.nn.Linear(2, 2)
     ema_update(target, online, 0.0)  # tau = 0 copies
     assert torch.equal(target.weight, online.weight)
