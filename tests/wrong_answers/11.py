@@ -64,6 +64,15 @@ WRONG = {
         '''def drac_terms(logits, value, aug_logits, aug_value):
     return drac_regularisers(logits, value, aug_logits, aug_value)
 ''',
+        # torch's KL between two Categoricals, imported with the cell: right numbers, G_pi not built
+        '''from torch.distributions import Categorical, kl_divergence
+
+
+def drac_terms(logits, value, aug_logits, aug_value):
+    g_pi = kl_divergence(Categorical(logits=logits.detach()), Categorical(logits=aug_logits)).mean()
+    g_v = ((aug_value - value.detach()) ** 2).mean()
+    return g_pi, g_v
+''',
     ],
     "11-erank": [
         # not centred: the mean state counts as a direction
